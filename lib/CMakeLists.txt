@@ -1,0 +1,17 @@
+add_library(shipstab_model
+  src/types.cpp
+  src/kinematics.cpp
+  src/vessel.cpp
+  src/kinetics.cpp
+  src/simulation.cpp
+  src/vessel_io.cpp
+  src/atomic_file.cpp)
+add_library(shipstab::model ALIAS shipstab_model)
+set_target_properties(shipstab_model PROPERTIES EXPORT_NAME model OUTPUT_NAME shipstab_model)
+target_include_directories(shipstab_model PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(shipstab_model PUBLIC Eigen3::Eigen PRIVATE Boost::headers fmt::fmt
+                                            tomlplusplus::tomlplusplus)
+target_compile_features(shipstab_model PUBLIC cxx_std_20)
+shipstab_project_options(shipstab_model)

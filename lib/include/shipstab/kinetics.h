@@ -1,0 +1,43 @@
+// Kinetics of the technical note §3, eq. (8)–(19), in the general matrix form.
+//
+//   M_RB nu_dot + M_A nu_r_dot + C_RB(nu) nu + C_A(nu_r) nu_r + D(nu_r) nu_r = force      (8)
+//   nu_dot = M⁻¹ (force − D(nu_r) nu_r − C_RB(nu) nu − C_A(nu_r) nu_r + M_A nu_c_dot)   (9)
+//
+// Coriolis matrices use the skew-symmetric momentum parametrisation (Kirchhoff; Fossen 2011
+// eq. 6.43 reduced to 3 DOF): with h = M nu,  C(nu) = [[0, 0, −h_v], [0, 0, h_u], [h_v, −h_u, 0]].
+// For diagonal matrices this gives exactly eq. (16) and eq. (18) (the Munk moment), and
+// nuᵀ C(nu) nu = 0 holds for every symmetric M, not only the diagonal one.
+#pragma once
+
+#include "shipstab/kinematics.h"
+#include "shipstab/vessel.h"
+
+namespace shipstab {
+
+/// C(nu) of the momentum h = mass * nu (mass symmetric 3×3); skew-symmetric.
+Mat3 coriolis_matrix(const Mat3& mass, const Vec3& nu);
+/// C_RB(nu), eq. (16) in skew-symmetric form (with the x_g terms for a general vessel).
+Mat3 rigid_body_coriolis(const Vessel& vessel, const Vec3& nu);
+/// C_A(nu_r), eq. (18); its third row holds the Munk moment (a22 − a11) u_r v_r.
+Mat3 added_mass_coriolis(const Vessel& vessel, const Vec3& nu_r);
+/// D(nu_r) = D_l + D_nl(nu_r), §3.2 (plus the cubic terms of a general vessel).
+Mat3 damping_matrix(const Vessel& vessel, const Vec3& nu_r);
+/// D(nu_r) nu_r.
+Vec3 damping_force(const Vessel& vessel, const Vec3& nu_r);
+
+/// nu_dot of eq. (9) at heading psi (the current depends on it), body velocity nu and force.
+Vec3 acceleration(const Vessel& vessel, const Current& current, double psi, const Vec3& nu,
+                  const Vec3& force);
+
+struct StateDerivative {
+  Vec3 p_dot;   ///< R(ψ) nu, eq. (1)
+  Vec3 nu_dot;  ///< eq. (9)
+};
+/// The state derivative of (p, nu). Allocation-free; does not check finiteness (hot path).
+StateDerivative dynamics(const Vessel& vessel, const Current& current, const Vec3& p,
+                         const Vec3& nu, const Vec3& force);
+
+/// Kinetic energy ½ nuᵀ M_RB nu + ½ nu_rᵀ M_A nu_r [J] (reduces to ½ nuᵀ M nu without current).
+double kinetic_energy(const Vessel& vessel, const Current& current, double psi, const Vec3& nu);
+
+}  // namespace shipstab

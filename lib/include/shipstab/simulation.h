@@ -1,0 +1,82 @@
+// Time simulation of (p, nu) with piecewise-constant forces: fixed-step RK4 and an adaptive
+// error-controlled Dormand–Prince 5(4) integrator with dense output (Boost.Odeint).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "shipstab/kinetics.h"
+
+namespace shipstab {
+
+/// Piecewise-constant force schedule: force(t) = steps[k].force for the last step with
+/// steps[k].t ≤ t, and `initial` before the first step. Step times strictly increasing.
+struct ForceSchedule {
+  struct Step {
+    double t;    ///< [s]
+    Vec3 force;  ///< [N, N, N m]
+  };
+  Vec3 initial{Vec3::Zero()};
+  std::vector<Step> steps{};
+
+  Vec3 at(double t) const;
+  /// Throws InvalidInput if times are not finite and strictly increasing or forces not finite.
+  void validate() const;
+};
+
+enum class Integrator { kRk4, kAdaptive };
+std::string_view to_string(Integrator integrator);
+
+/// Options with defaults; see `shipstab simulate --help`.
+struct SimulationOptions {
+  Integrator integrator{Integrator::kAdaptive};
+  double duration{100.0};       ///< [s], domain (0, +Inf)
+  double output_interval{1.0};  ///< sample spacing of the output [s], domain (0, duration]
+  double dt{0.05};              ///< RK4 step; initial step of the adaptive integrator [s]
+  double abs_tol{1e-8};         ///< adaptive: absolute error tolerance per step
+  double rel_tol{1e-8};         ///< adaptive: relative error tolerance per step
+  double min_step{1e-9};        ///< adaptive: smaller steps are reported as step-size underflow [s]
+  long max_steps{10'000'000};   ///< steps (accepted + rejected) before giving up
+  /// Returns false and sets *why on invalid options (Ceres-style IsValid).
+  bool is_valid(std::string* why) const;
+};
+
+struct SimulationInput {
+  Vec3 p0{Vec3::Zero()};   ///< initial inertial pose [x, y, ψ]
+  Vec3 nu0{Vec3::Zero()};  ///< initial body velocity [u, v, r]
+  Current current{};
+  ForceSchedule force{};
+};
+
+struct Sample {
+  double t;
+  Vec3 p;  ///< ψ wrapped to [−π, π]
+  Vec3 nu;
+  Vec3 force;
+};
+
+enum class SimulationStatus { kSuccess, kNonFinite, kStepUnderflow, kTooManySteps };
+std::string_view to_string(SimulationStatus status);
+
+struct SimulationResult {
+  SimulationStatus status{SimulationStatus::kSuccess};
+  std::string message{};          ///< why it stopped, when not kSuccess
+  std::vector<Sample> samples{};  ///< t = 0, Δ, 2Δ, …, duration (up to the failure)
+  long steps{0};                  ///< accepted steps
+  long rejected_steps{0};         ///< adaptive only
+  double final_time{0.0};         ///< time reached
+  bool ok() const { return status == SimulationStatus::kSuccess; }
+  std::string brief_report() const;
+};
+
+/// Simulates; never throws for numerical failure (it is in the status). Throws InvalidInput for
+/// invalid options or non-finite inputs. The integrator restarts at every force step so the
+/// discontinuities are resolved exactly.
+SimulationResult simulate(const Vessel& vessel, const SimulationInput& input,
+                          const SimulationOptions& options);
+
+/// One classic RK4 step of (p, nu) with constant force, exactly as simulate() takes it.
+void rk4_step(const Vessel& vessel, const Current& current, const Vec3& force, double dt, Vec3& p,
+              Vec3& nu);
+
+}  // namespace shipstab

@@ -1,0 +1,43 @@
+// shipstab — linearization and stability analysis of 3-DOF ship maneuvering models.
+//
+// Conventions used throughout the library (stated once here, then carried in names):
+//  - SI units everywhere (m, s, kg, N, N·m, kg·m²) and angles in radians.
+//  - Frames follow the technical note (Marley 2020, §1.1): inertial x north/up, y east/right,
+//    z down, yaw ψ positive clockwise; body x to the bow, y to starboard.
+//  - `p`    = [x, y, ψ]ᵀ   the inertial pose.
+//  - `nu`   = [u, v, r]ᵀ   the body-fixed velocity (surge, sway, yaw rate).
+//  - `nu_c` = [u_c, v_c, 0]ᵀ the body-fixed current velocity, eq. (5).
+//  - `nu_r` = nu − nu_c      the fluid-relative velocity.
+//  - `force` = [F_u, F_v, F_r]ᵀ body-fixed forces and yaw moment that do not depend on motion.
+#pragma once
+
+#include <Eigen/Core>
+#include <stdexcept>
+#include <string>
+
+namespace shipstab {
+
+using Vec3 = Eigen::Vector3d;
+using Mat3 = Eigen::Matrix3d;
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+using Mat6 = Eigen::Matrix<double, 6, 6>;
+
+/// Thrown for user input that is invalid (bad file, bad key, non-physical parameter).
+/// The message is one line and names the file:line:key, the flag, or the parameter at fault.
+class InvalidInput : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Thrown when a numerical routine fails (no convergence, non-finite state, step underflow)
+/// in a context where a summary cannot be returned instead.
+class NumericalFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Throws InvalidInput(what + " must be finite, got <value>") unless std::isfinite(value).
+void require_finite(double value, const std::string& what);
+void require_finite(const Vec3& value, const std::string& what);
+
+}  // namespace shipstab

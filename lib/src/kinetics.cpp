@@ -1,0 +1,83 @@
+#include "shipstab/kinetics.h"
+
+#include <cmath>
+
+namespace shipstab {
+
+Mat3 coriolis_matrix(const Mat3& mass, const Vec3& nu) {
+  const Vec3 h = mass * nu;  // generalized momentum
+  Mat3 c;
+  c << 0.0, 0.0, -h(1), 0.0, 0.0, h(0), h(1), -h(0), 0.0;
+  return c;
+}
+
+Mat3 rigid_body_coriolis(const Vessel& vessel, const Vec3& nu) {
+  return coriolis_matrix(vessel.rigid_body_mass(), nu);
+}
+
+Mat3 added_mass_coriolis(const Vessel& vessel, const Vec3& nu_r) {
+  return coriolis_matrix(vessel.added_mass(), nu_r);
+}
+
+namespace {
+// Diagonal of the nonlinear damping D_nl(nu_r).
+Vec3 nonlinear_damping_diagonal(const Vessel& vessel, const Vec3& nu_r) {
+  const Vec3& q = vessel.quadratic_damping();
+  const Vec3& c = vessel.cubic_damping();
+  Vec3 d;
+  if (vessel.drag_law() == DragLaw::kIsotropic) {
+    const double u_r = std::hypot(nu_r(0), nu_r(1));
+    d << q(0) * u_r, q(1) * u_r, q(2) * std::abs(nu_r(2));
+  } else {
+    d = q.cwiseProduct(nu_r.cwiseAbs());
+  }
+  d += c.cwiseProduct(nu_r.cwiseAbs2());
+  return d;
+}
+}  // namespace
+
+Mat3 damping_matrix(const Vessel& vessel, const Vec3& nu_r) {
+  Mat3 d = vessel.linear_damping();
+  d.diagonal() += nonlinear_damping_diagonal(vessel, nu_r);
+  return d;
+}
+
+Vec3 damping_force(const Vessel& vessel, const Vec3& nu_r) {
+  return vessel.linear_damping() * nu_r +
+         nonlinear_damping_diagonal(vessel, nu_r).cwiseProduct(nu_r);
+}
+
+namespace {
+// C(nu) nu for the momentum h = M nu, without forming the matrix: [−r h_v, r h_u, u h_v − v h_u].
+Vec3 coriolis_force(const Mat3& mass, const Vec3& nu) {
+  const Vec3 h = mass * nu;
+  return {-nu(2) * h(1), nu(2) * h(0), nu(0) * h(1) - nu(1) * h(0)};
+}
+}  // namespace
+
+Vec3 acceleration(const Vessel& vessel, const Current& current, double psi, const Vec3& nu,
+                  const Vec3& force) {
+  const Vec3 nu_c = current_velocity(current, psi);
+  const Vec3 nu_c_dot = current_acceleration(current, psi, nu(2));
+  const Vec3 nu_r = nu - nu_c;
+  const Vec3 rhs = force - damping_force(vessel, nu_r) -
+                   coriolis_force(vessel.rigid_body_mass(), nu) -
+                   coriolis_force(vessel.added_mass(), nu_r) + vessel.added_mass() * nu_c_dot;
+  return vessel.mass_matrix_inverse() * rhs;  // eq. (9)
+}
+
+StateDerivative dynamics(const Vessel& vessel, const Current& current, const Vec3& p,
+                         const Vec3& nu, const Vec3& force) {
+  const double c = std::cos(p(2)), s = std::sin(p(2));
+  StateDerivative d;
+  d.p_dot << c * nu(0) - s * nu(1), s * nu(0) + c * nu(1), nu(2);  // eq. (1)
+  d.nu_dot = acceleration(vessel, current, p(2), nu, force);
+  return d;
+}
+
+double kinetic_energy(const Vessel& vessel, const Current& current, double psi, const Vec3& nu) {
+  const Vec3 nu_r = nu - current_velocity(current, psi);
+  return 0.5 * nu.dot(vessel.rigid_body_mass() * nu) + 0.5 * nu_r.dot(vessel.added_mass() * nu_r);
+}
+
+}  // namespace shipstab

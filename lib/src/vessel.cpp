@@ -1,0 +1,318 @@
+#include "shipstab/vessel.h"
+
+#include <fmt/format.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <charconv>
+#include <cmath>
+#include <functional>
+
+namespace shipstab {
+
+std::string_view to_string(DragLaw law) {
+  return law == DragLaw::kIsotropic ? "isotropic" : "componentwise";
+}
+
+DragLaw parse_drag_law(std::string_view text) {
+  if (text == "componentwise") return DragLaw::kComponentwise;
+  if (text == "isotropic") return DragLaw::kIsotropic;
+  throw InvalidInput(fmt::format("drag_law '{}' is not one of: componentwise, isotropic", text));
+}
+
+namespace {
+
+template <class Inputs>
+struct Key {
+  std::string_view name;
+  double Inputs::*member;
+};
+
+// The idealized ship's keys; a33_ratio is optional and handled separately.
+constexpr Key<IdealizedShipInputs> kIdealizedKeys[] = {
+    {"length", &IdealizedShipInputs::length},
+    {"breadth_ratio", &IdealizedShipInputs::breadth_ratio},
+    {"draft_ratio", &IdealizedShipInputs::draft_ratio},
+    {"density", &IdealizedShipInputs::density},
+    {"inertia_radius_ratio", &IdealizedShipInputs::inertia_radius_ratio},
+    {"added_mass.a11_ratio", &IdealizedShipInputs::a11_ratio},
+    {"added_mass.a22_ratio", &IdealizedShipInputs::a22_ratio},
+    {"damping.cdx", &IdealizedShipInputs::cdx},
+    {"damping.cdy", &IdealizedShipInputs::cdy},
+    {"damping.u_ref", &IdealizedShipInputs::u_ref},
+    {"damping.v_ref", &IdealizedShipInputs::v_ref},
+    {"damping.r_ref", &IdealizedShipInputs::r_ref},
+};
+constexpr std::string_view kA33RatioKey = "added_mass.a33_ratio";
+
+using G = GeneralVesselInputs;
+constexpr Key<G> kGeneralKeys[] = {
+    {"rigid_body.mass", &G::mass}, {"rigid_body.iz", &G::iz},   {"rigid_body.xg", &G::xg},
+    {"added_mass.a11", &G::a11},   {"added_mass.a12", &G::a12}, {"added_mass.a13", &G::a13},
+    {"added_mass.a22", &G::a22},   {"added_mass.a23", &G::a23}, {"added_mass.a33", &G::a33},
+    {"damping.d11", &G::d11},      {"damping.d12", &G::d12},    {"damping.d13", &G::d13},
+    {"damping.d21", &G::d21},      {"damping.d22", &G::d22},    {"damping.d23", &G::d23},
+    {"damping.d31", &G::d31},      {"damping.d32", &G::d32},    {"damping.d33", &G::d33},
+    {"damping.d11q", &G::d11q},    {"damping.d22q", &G::d22q},  {"damping.d33q", &G::d33q},
+    {"damping.d11c", &G::d11c},    {"damping.d22c", &G::d22c},  {"damping.d33c", &G::d33c},
+};
+
+std::string join_names(const VesselSpec& spec) {
+  std::string out;
+  for (const auto& n : parameter_names(spec)) {
+    if (!out.empty()) out += ", ";
+    out += n;
+  }
+  return out;
+}
+
+[[noreturn]] void unknown_key(const VesselSpec& spec, std::string_view key) {
+  throw InvalidInput(
+      fmt::format("unknown {} vessel parameter '{}' (valid: {}, drag_law, name, source)",
+                  spec.is_idealized() ? "idealized" : "general", key, join_names(spec)));
+}
+
+double* find_member(VesselSpec& spec, std::string_view key) {
+  if (auto* in = std::get_if<IdealizedShipInputs>(&spec.inputs)) {
+    for (const auto& k : kIdealizedKeys)
+      if (k.name == key) return &(in->*k.member);
+    return nullptr;
+  }
+  auto& g = std::get<GeneralVesselInputs>(spec.inputs);
+  for (const auto& k : kGeneralKeys)
+    if (k.name == key) return &(g.*k.member);
+  return nullptr;
+}
+
+}  // namespace
+
+std::vector<std::string> parameter_names(const VesselSpec& spec) {
+  std::vector<std::string> names;
+  if (spec.is_idealized()) {
+    for (const auto& k : kIdealizedKeys) names.emplace_back(k.name);
+    names.emplace_back(kA33RatioKey);
+  } else {
+    for (const auto& k : kGeneralKeys) names.emplace_back(k.name);
+  }
+  return names;
+}
+
+double get_parameter(const VesselSpec& spec, std::string_view key) {
+  if (const auto* in = std::get_if<IdealizedShipInputs>(&spec.inputs); in && key == kA33RatioKey)
+    return in->a33_ratio.value_or(in->a22_ratio);
+  auto& mutable_spec = const_cast<VesselSpec&>(spec);  // find_member does not modify
+  if (const double* p = find_member(mutable_spec, key)) return *p;
+  unknown_key(spec, key);
+}
+
+void set_parameter(VesselSpec& spec, std::string_view key, double value) {
+  if (auto* in = std::get_if<IdealizedShipInputs>(&spec.inputs); in && key == kA33RatioKey) {
+    in->a33_ratio = value;
+    return;
+  }
+  if (double* p = find_member(spec, key)) {
+    *p = value;
+    return;
+  }
+  unknown_key(spec, key);
+}
+
+void set_parameter_text(VesselSpec& spec, std::string_view key, std::string_view value) {
+  if (key == "name") {
+    spec.name = std::string(value);
+    return;
+  }
+  if (key == "source") {
+    spec.source = std::string(value);
+    return;
+  }
+  if (key == "drag_law") {
+    spec.drag_law = parse_drag_law(value);
+    return;
+  }
+  if (!find_member(spec, key) && !(spec.is_idealized() && key == kA33RatioKey))
+    unknown_key(spec, key);
+  double number = 0.0;
+  const char* first = value.data();
+  const char* last = value.data() + value.size();
+  auto [ptr, ec] = std::from_chars(first, last, number);
+  if (ec != std::errc() || ptr != last || value.empty())
+    throw InvalidInput(fmt::format("parameter '{}': '{}' is not a number", key, value));
+  if (!std::isfinite(number))
+    throw InvalidInput(fmt::format("parameter '{}' must be finite, got {}", key, value));
+  set_parameter(spec, key, number);
+}
+
+void apply_override(VesselSpec& spec, std::string_view assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string_view::npos || eq == 0)
+    throw InvalidInput(fmt::format("--set '{}': expected KEY=VALUE", assignment));
+  try {
+    set_parameter_text(spec, assignment.substr(0, eq), assignment.substr(eq + 1));
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(fmt::format("--set '{}': {}", assignment, e.what()));
+  }
+}
+
+IdealizedShipDerived derive(const IdealizedShipInputs& in) {
+  IdealizedShipDerived d{};
+  d.length = in.length;
+  d.breadth = in.breadth_ratio * in.length;
+  d.draft = in.draft_ratio * in.length;
+  d.mass = d.length * d.breadth * d.draft * in.density;  // m = L B D ρ
+  d.inertia_radius = in.inertia_radius_ratio * in.length;
+  d.iz = d.mass * d.inertia_radius * d.inertia_radius;  // m l_r²
+  d.a11 = in.a11_ratio * d.mass;
+  d.a22 = in.a22_ratio * d.mass;
+  d.a33 = in.a33_ratio.value_or(in.a22_ratio) * d.iz;        // a33 = a22 l_r² by default
+  d.d11q = 0.5 * d.breadth * d.draft * in.cdx * in.density;  // eq. (10)
+  d.d22q = 0.5 * d.length * d.draft * in.cdy * in.density;   // eq. (10)
+  d.d33q = in.cdy * d.draft * std::pow(d.length, 4) / 64.0 * in.density;  // eq. (11)
+  d.d11 = d.d11q * in.u_ref;                                              // eq. (12)
+  d.d22 = d.d22q * in.v_ref;
+  d.d33 = d.d33q * in.r_ref;
+  return d;
+}
+
+GeneralVesselInputs to_general(const VesselSpec& spec) {
+  if (const auto* g = std::get_if<GeneralVesselInputs>(&spec.inputs)) return *g;
+  const auto d = derive(std::get<IdealizedShipInputs>(spec.inputs));
+  GeneralVesselInputs g{};
+  g.mass = d.mass;
+  g.iz = d.iz;
+  g.a11 = d.a11;
+  g.a22 = d.a22;
+  g.a33 = d.a33;
+  g.d11 = d.d11;
+  g.d22 = d.d22;
+  g.d33 = d.d33;
+  g.d11q = d.d11q;
+  g.d22q = d.d22q;
+  g.d33q = d.d33q;
+  return g;
+}
+
+namespace {
+
+void validate_idealized(const IdealizedShipInputs& in) {
+  auto positive = [](double v, std::string_view key) {
+    if (!std::isfinite(v) || v <= 0.0)
+      throw InvalidInput(fmt::format("parameter '{}' must be finite and > 0, got {}", key, v));
+  };
+  auto non_negative = [](double v, std::string_view key) {
+    if (!std::isfinite(v) || v < 0.0)
+      throw InvalidInput(fmt::format("parameter '{}' must be finite and >= 0, got {}", key, v));
+  };
+  positive(in.length, "length");
+  positive(in.breadth_ratio, "breadth_ratio");
+  positive(in.draft_ratio, "draft_ratio");
+  positive(in.density, "density");
+  positive(in.inertia_radius_ratio, "inertia_radius_ratio");
+  non_negative(in.a11_ratio, "added_mass.a11_ratio");
+  non_negative(in.a22_ratio, "added_mass.a22_ratio");
+  if (in.a33_ratio) non_negative(*in.a33_ratio, "added_mass.a33_ratio");
+  non_negative(in.cdx, "damping.cdx");
+  non_negative(in.cdy, "damping.cdy");
+  non_negative(in.u_ref, "damping.u_ref");
+  non_negative(in.v_ref, "damping.v_ref");
+  non_negative(in.r_ref, "damping.r_ref");
+  const auto d = derive(in);
+  if (!std::isfinite(d.mass) || !std::isfinite(d.iz) || !std::isfinite(d.d33q) || d.mass <= 0.0 ||
+      d.iz <= 0.0)
+    throw InvalidInput(fmt::format(
+        "parameter 'length' = {} gives a non-finite or zero mass or inertia (m = {}, I_z = {})",
+        in.length, d.mass, d.iz));
+}
+
+void validate_general(const GeneralVesselInputs& g) {
+  for (const auto& k : kGeneralKeys) {
+    const double v = g.*k.member;
+    if (!std::isfinite(v))
+      throw InvalidInput(fmt::format("parameter '{}' must be finite, got {}", k.name, v));
+  }
+  auto positive = [](double v, std::string_view key) {
+    if (v <= 0.0) throw InvalidInput(fmt::format("parameter '{}' must be > 0, got {}", key, v));
+  };
+  auto non_negative = [](double v, std::string_view key) {
+    if (v < 0.0) throw InvalidInput(fmt::format("parameter '{}' must be >= 0, got {}", key, v));
+  };
+  positive(g.mass, "rigid_body.mass");
+  positive(g.iz, "rigid_body.iz");
+  if (g.iz <= g.mass * g.xg * g.xg)
+    throw InvalidInput(fmt::format(
+        "parameter 'rigid_body.iz' = {} must exceed m x_g² = {} (M_RB not positive definite)", g.iz,
+        g.mass * g.xg * g.xg));
+  non_negative(g.a11, "added_mass.a11");
+  non_negative(g.a22, "added_mass.a22");
+  non_negative(g.a33, "added_mass.a33");
+  non_negative(g.d11, "damping.d11");
+  non_negative(g.d22, "damping.d22");
+  non_negative(g.d33, "damping.d33");
+  non_negative(g.d11q, "damping.d11q");
+  non_negative(g.d22q, "damping.d22q");
+  non_negative(g.d33q, "damping.d33q");
+  non_negative(g.d11c, "damping.d11c");
+  non_negative(g.d22c, "damping.d22c");
+  non_negative(g.d33c, "damping.d33c");
+}
+
+}  // namespace
+
+Vessel::Vessel() : Vessel(samples::idealized_ship()) {}
+
+Vessel::Vessel(VesselSpec spec) : spec_(std::move(spec)) {
+  if (const auto* in = std::get_if<IdealizedShipInputs>(&spec_.inputs)) validate_idealized(*in);
+  const GeneralVesselInputs g = to_general(spec_);
+  validate_general(g);
+  m_rb_ << g.mass, 0.0, 0.0, 0.0, g.mass, g.mass * g.xg, 0.0, g.mass * g.xg, g.iz;
+  m_a_ << g.a11, g.a12, g.a13, g.a12, g.a22, g.a23, g.a13, g.a23, g.a33;
+  m_ = m_rb_ + m_a_;
+  d_l_ << g.d11, g.d12, g.d13, g.d21, g.d22, g.d23, g.d31, g.d32, g.d33;
+  d_q_ << g.d11q, g.d22q, g.d33q;
+  d_c_ << g.d11c, g.d22c, g.d33c;
+
+  const Eigen::SelfAdjointEigenSolver<Mat3> ma_eig(m_a_, Eigen::EigenvaluesOnly);
+  const double ma_min = ma_eig.eigenvalues().minCoeff();
+  if (ma_min < -1e-12 * m_a_.cwiseAbs().maxCoeff())
+    throw InvalidInput(fmt::format(
+        "added mass matrix M_A is not positive semi-definite (smallest eigenvalue {:.6g}); check "
+        "added_mass.a12, a13, a23 against the diagonal",
+        ma_min));
+  const Eigen::LLT<Mat3> llt(m_);
+  if (llt.info() != Eigen::Success)
+    throw InvalidInput("mass matrix M = M_RB + M_A is not positive definite");
+  m_inv_ = llt.solve(Mat3::Identity());
+  m_inv_ = 0.5 * (m_inv_ + m_inv_.transpose()).eval();
+}
+
+namespace samples {
+
+VesselSpec idealized_ship(double length) {
+  VesselSpec spec;
+  IdealizedShipInputs in;
+  in.length = length;
+  spec.inputs = in;
+  return spec;
+}
+
+VesselSpec coupled_ship() {
+  // Start from the idealized ship (L = 100 m: m = 5e6 kg, l_r = 25 m) and move the body origin
+  // 5 m aft of the CG, so x_g = +5 m and I_z about CO = m l_r² + m x_g² (parallel axes).
+  GeneralVesselInputs g = to_general(idealized_ship(100.0));
+  g.xg = 5.0;
+  g.iz += g.mass * g.xg * g.xg;
+  g.a23 = 0.02 * g.mass * 100.0;  // Y_ṙ = N_v̇ coupling
+  g.d23 = 0.2 * g.d22 * 10.0;     // −Y_r
+  g.d32 = 0.1 * g.d22 * 10.0;     // −N_v
+  VesselSpec spec;
+  spec.name = "coupled ship (illustrative)";
+  spec.source =
+      "shipstab sample: the idealized ship of Marley (2020) with x_g = 5 m and illustrative "
+      "couplings a23, d23, d32 in the form of Treiber (2021); not a published hull";
+  spec.inputs = g;
+  return spec;
+}
+
+}  // namespace samples
+
+}  // namespace shipstab

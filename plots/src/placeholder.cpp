@@ -1,0 +1,1 @@
+// plots sources land here

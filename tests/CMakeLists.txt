@@ -1,0 +1,34 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test executable per folder, mirroring the source tree (lib/src/x.cpp ↔ tests/lib/x_test.cpp).
+function(shipstab_test_folder folder)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  set(target shipstab_${folder}_tests)
+  add_executable(${target} ${sources})
+  target_link_libraries(${target} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main GTest::gmock
+                                          fmt::fmt)
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${target} PRIVATE
+    SHIPSTAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    SHIPSTAB_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    SHIPSTAB_CLI="${PROJECT_BINARY_DIR}/bin/shipstab")
+  shipstab_project_options(${target})
+  gtest_discover_tests(${target} WORKING_DIRECTORY ${PROJECT_BINARY_DIR}
+                       PROPERTIES LABELS ${folder} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+shipstab_test_folder(lib shipstab::model)
+shipstab_test_folder(analysis shipstab::analysis)
+shipstab_test_folder(plots shipstab::plots)
+if(SHIPSTAB_BUILD_APPS)
+  shipstab_test_folder(apps shipstab::model)
+  if(TARGET shipstab_apps_tests)
+    add_dependencies(shipstab_apps_tests shipstab)
+  endif()
+  # Short CLI runs and their expected exit codes live in apps/cli_smoke.cmake.
+  include(${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_tests.cmake OPTIONAL)
+endif()
