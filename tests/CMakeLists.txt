@@ -32,3 +32,10 @@ if(SHIPSTAB_BUILD_APPS)
   # Short CLI runs and their expected exit codes live in apps/cli_smoke.cmake.
   include(${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_tests.cmake OPTIONAL)
 endif()
+
+# find_package(shipstab) from a separate project against an installed copy.
+add_test(NAME install.consumer
+         COMMAND ${CMAKE_COMMAND} -DBINARY_DIR=${PROJECT_BINARY_DIR}
+                 -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK=${PROJECT_BINARY_DIR}/consumer-test
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+set_tests_properties(install.consumer PROPERTIES LABELS install TIMEOUT 300)
