@@ -9,3 +9,4 @@ target_include_directories(shipstab_plots PUBLIC
 target_link_libraries(shipstab_plots PUBLIC shipstab_analysis PRIVATE fmt::fmt Boost::iostreams
                                             Boost::filesystem Boost::system)
 shipstab_project_options(shipstab_plots)
+target_compile_definitions(shipstab_plots PRIVATE SHIPSTAB_VERSION="${PROJECT_VERSION}")

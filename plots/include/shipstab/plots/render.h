@@ -1,0 +1,75 @@
+// Writes each Figure as NAME.dat + NAME.gp (a standalone gnuplot script that reads NAME.dat and
+// writes NAME.png and NAME.svg; `gnuplot NAME.gp` in that folder re-creates both) and runs
+// gnuplot on it. Every file is written to a temporary name in the same folder and renamed only
+// when complete, so a failed figure never leaves a half-written file.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "shipstab/plots/figure.h"
+
+namespace shipstab::plots {
+
+/// Version string written into scripts and the report ("0.1.0").
+std::string_view shipstab_version();
+
+/// The first executable `gnuplot` in the colon-separated `path_env` (e.g. getenv("PATH")), or
+/// nullopt when there is none. Checked before any gnuplot run (a missing binary would otherwise
+/// surface as SIGPIPE / exit 127).
+std::optional<std::filesystem::path> find_gnuplot(const std::string& path_env);
+/// find_gnuplot(getenv("PATH")) (empty PATH: not found).
+std::optional<std::filesystem::path> find_gnuplot();
+
+/// The text of NAME.dat: one block per series (panel by panel, series by series, then each
+/// panel's map) separated by two blank lines, so `index k` of gnuplot selects block k. A
+/// non-finite point becomes a blank line (a gap in the curve).
+std::string data_text(const Figure& figure);
+/// The text of NAME.gp. Variables png_out, svg_out and data may be preset with `gnuplot -e`.
+std::string script_text(const Figure& figure);
+
+struct RenderOptions {
+  /// gnuplot executable; nullopt: search PATH (find_gnuplot()).
+  std::optional<std::filesystem::path> gnuplot{};
+  /// false: write only .dat and .gp (the report's --no-plots).
+  bool run_gnuplot{true};
+  /// gnuplot processes run at the same time, >= 1, default 2 (one per core here).
+  int jobs{2};
+};
+
+enum class RenderStatus {
+  kRendered,        ///< PNG and SVG written
+  kSkipped,         ///< run_gnuplot false: .dat and .gp only
+  kGnuplotMissing,  ///< no gnuplot found: .dat and .gp only
+  kFailed,          ///< gnuplot failed (message holds its last error line); no PNG/SVG left
+  kInvalid,         ///< Figure::is_valid failed; nothing written
+};
+std::string_view to_string(RenderStatus status);
+
+struct FigureOutput {
+  std::string name{};
+  RenderStatus status{RenderStatus::kInvalid};
+  std::string message{};
+  std::filesystem::path dat{}, gp{}, png{}, svg{};  ///< empty when not written
+  int exit_code{0};                                 ///< of gnuplot, when it ran
+};
+
+struct RenderSummary {
+  std::vector<FigureOutput> figures{};
+  std::optional<std::filesystem::path> gnuplot{};  ///< the binary used
+  int rendered{0};
+  int failed{0};     ///< kFailed + kInvalid
+  int processes{0};  ///< gnuplot runs (one per figure)
+  double seconds{0.0};
+  std::string message{};  ///< one line: what happened (e.g. "gnuplot not found on PATH")
+  bool all_rendered() const { return rendered == static_cast<int>(figures.size()); }
+};
+
+/// Writes every figure into `dir` (which must exist) and renders it. Never throws for a failed
+/// figure (it is in the summary); throws InvalidInput if `dir` is not writable.
+RenderSummary render_figures(const std::vector<Figure>& figures, const std::filesystem::path& dir,
+                             const RenderOptions& options = {});
+
+}  // namespace shipstab::plots

@@ -1,1 +1,0 @@
-// plots sources land here
