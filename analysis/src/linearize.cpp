@@ -1,0 +1,155 @@
+// Analytic Jacobians of the maneuvering model, eq. (1), (5), (6), (9).
+//
+// With ν the body velocity, ψ the heading and a := β_c − ψ:
+//   ν_c = U_c [cos a, sin a, 0]ᵀ,  ν_r = ν − ν_c,  ν̇_c = U_c [sin a, −cos a, 0]ᵀ r =: w r
+//   rhs = F − D(ν_r)ν_r − C_RB(ν)ν − C_A(ν_r)ν_r + M_A ν̇_c,   ν̇ = M⁻¹ rhs          (9)
+// Derivatives used below:
+//   ∂ν_c/∂ψ = w,  ∂ν_r/∂ψ = −w,  ∂ν̇_c/∂ψ = −U_c [cos a, sin a, 0]ᵀ r = −r ν_c,  ∂ν̇_c/∂r = w.
+//   C(ν)ν = [−r h_v, r h_u, u h_v − v h_u] with h = Mν (M symmetric):
+//     row u: −r M_v· − h_v e_rᵀ;  row v: r M_u· + h_u e_rᵀ;
+//     row r: u M_v· − v M_u· + h_v e_uᵀ − h_u e_vᵀ.
+//   Damping D_l x + diag(d_nl(x)) x:
+//     componentwise: d/dx (q |x| x) = 2 q |x|;  cubic: d/dx (c x² x) = 3 c x²;
+//     isotropic (U = |(x_u, x_v)|): ∂(U x_u)/∂x_u = U + x_u²/U, ∂(U x_u)/∂x_v = x_u x_v / U (and
+//     symmetric for x_v); every U-term tends to 0 as U → 0 (|x_u²/U| ≤ U), so 0 is used at U = 0.
+#include "shipstab/analysis/linearize.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+namespace shipstab::analysis {
+
+namespace {
+
+// ∂(C(ν)ν)/∂ν for the momentum h = Mν.
+Mat3 coriolis_force_jacobian(const Mat3& mass, const Vec3& nu) {
+  const Vec3 h = mass * nu;
+  const double u = nu(0), v = nu(1), r = nu(2);
+  Mat3 j;
+  j.row(0) = -r * mass.row(1);
+  j.row(1) = r * mass.row(0);
+  j.row(2) = u * mass.row(1) - v * mass.row(0);
+  j(0, 2) -= h(1);
+  j(1, 2) += h(0);
+  j(2, 0) += h(1);
+  j(2, 1) -= h(0);
+  return j;
+}
+
+// ∂(D(x) x)/∂x at the relative velocity x = ν_r.
+Mat3 damping_force_jacobian(const Vessel& vessel, const Vec3& x) {
+  const Vec3& q = vessel.quadratic_damping();
+  const Vec3& c = vessel.cubic_damping();
+  Mat3 j = vessel.linear_damping();
+  for (int i = 0; i < 3; ++i) j(i, i) += 3.0 * c(i) * x(i) * x(i);
+  if (vessel.drag_law() == DragLaw::kIsotropic) {
+    const double speed_r = std::hypot(x(0), x(1));
+    if (speed_r > 0.0) {
+      const double uu = x(0) * x(0) / speed_r, vv = x(1) * x(1) / speed_r;
+      const double uv = x(0) * x(1) / speed_r;
+      j(0, 0) += q(0) * (speed_r + uu);
+      j(0, 1) += q(0) * uv;
+      j(1, 0) += q(1) * uv;
+      j(1, 1) += q(1) * (speed_r + vv);
+    }
+    j(2, 2) += 2.0 * q(2) * std::abs(x(2));
+  } else {
+    for (int i = 0; i < 3; ++i) j(i, i) += 2.0 * q(i) * std::abs(x(i));
+  }
+  return j;
+}
+
+struct Pieces {
+  Vec3 nu_r;
+  Vec3 w;  // ∂ν_c/∂ψ = ν̇_c / r
+  Vec3 nu_c;
+  Mat3 j_damp;  // ∂(D(ν_r)ν_r)/∂ν_r
+  Mat3 j_ca;    // ∂(C_A(ν_r)ν_r)/∂ν_r
+};
+
+Pieces pieces(const Vessel& vessel, const Current& current, const OperatingPoint& op) {
+  Pieces p;
+  const double psi = op.p(2);
+  p.nu_c = current_velocity(current, psi);
+  p.w = current_acceleration(current, psi, 1.0);
+  p.nu_r = op.nu - p.nu_c;
+  p.j_damp = damping_force_jacobian(vessel, p.nu_r);
+  p.j_ca = coriolis_force_jacobian(vessel.added_mass(), p.nu_r);
+  return p;
+}
+
+Mat3 velocity_jacobian_from(const Vessel& vessel, const OperatingPoint& op, const Pieces& p) {
+  Mat3 rhs = -p.j_damp - coriolis_force_jacobian(vessel.rigid_body_mass(), op.nu) - p.j_ca;
+  rhs.col(2) += vessel.added_mass() * p.w;  // ∂(M_A ν̇_c)/∂r
+  return vessel.mass_matrix_inverse() * rhs;
+}
+
+void check_point(const Current& current, const OperatingPoint& op) {
+  require_finite(op.p, "operating point pose p");
+  require_finite(op.nu, "operating point velocity nu");
+  require_finite(op.force, "operating point force");
+  require_finite(current.speed, "current speed");
+  require_finite(current.direction, "current direction");
+}
+
+}  // namespace
+
+Mat3 velocity_jacobian(const Vessel& vessel, const Current& current, const OperatingPoint& op) {
+  return velocity_jacobian_from(vessel, op, pieces(vessel, current, op));
+}
+
+LinearModel3 linearize_velocity_taylor(const Vessel& vessel, const Current& current,
+                                       const OperatingPoint& op) {
+  check_point(current, op);
+  LinearModel3 m;
+  m.A = velocity_jacobian(vessel, current, op);
+  m.B = vessel.mass_matrix_inverse();
+  m.f0 = acceleration(vessel, current, op.p(2), op.nu, op.force);
+  return m;
+}
+
+LinearModel6 linearize_full_taylor(const Vessel& vessel, const Current& current,
+                                   const OperatingPoint& op) {
+  check_point(current, op);
+  const Pieces p = pieces(vessel, current, op);
+  const double psi = op.p(2), c = std::cos(psi), s = std::sin(psi);
+  const double u = op.nu(0), v = op.nu(1), r = op.nu(2);
+  LinearModel6 m;
+  m.A.setZero();
+  // Kinematics, eq. (1): ṗ = R(ψ)ν.
+  m.A(0, 2) = -s * u - c * v;
+  m.A(1, 2) = c * u - s * v;
+  m.A.block<3, 3>(0, 3) = rotation(psi);
+  // ∂rhs/∂ψ = −J_D (−w) − J_CA (−w) + M_A (−r ν_c).
+  const Vec3 d_rhs_d_psi = (p.j_damp + p.j_ca) * p.w - r * (vessel.added_mass() * p.nu_c);
+  m.A.block<3, 1>(3, 2) = vessel.mass_matrix_inverse() * d_rhs_d_psi;
+  m.A.block<3, 3>(3, 3) = velocity_jacobian_from(vessel, op, p);
+  m.B.setZero();
+  m.B.block<3, 3>(3, 0) = vessel.mass_matrix_inverse();
+  const StateDerivative f = dynamics(vessel, current, op.p, op.nu, op.force);
+  m.f0 << f.p_dot, f.nu_dot;
+  return m;
+}
+
+LinearModel3 linearize_velocity(const Vessel& vessel, const Current& current,
+                                const OperatingPoint& op, double tolerance) {
+  if (!std::isfinite(tolerance) || tolerance < 0.0)
+    throw InvalidInput(
+        fmt::format("linearize tolerance must be finite and >= 0, got {}", tolerance));
+  LinearModel3 m = linearize_velocity_taylor(vessel, current, op);
+  const Vec3 nu_r = op.nu - current_velocity(current, op.p(2));
+  const double scale = 1.0 + (vessel.mass_matrix_inverse() * op.force).norm() +
+                       (vessel.mass_matrix_inverse() * damping_force(vessel, nu_r)).norm();
+  const double residual = m.f0.norm();
+  if (!(residual <= tolerance * scale))
+    throw InvalidInput(fmt::format(
+        "operating point nu = ({}, {}, {}) with force ({}, {}, {}) is not an equilibrium: "
+        "|nu_dot| = {:.6g} > tolerance {:.3g} * scale {:.6g} (use the Taylor variant, or set the "
+        "force that balances damping, e.g. F_u = d11 u + d11q u^2)",
+        op.nu(0), op.nu(1), op.nu(2), op.force(0), op.force(1), op.force(2), residual, tolerance,
+        scale));
+  return m;
+}
+
+}  // namespace shipstab::analysis

@@ -1,1 +1,0 @@
-// analysis sources land here
