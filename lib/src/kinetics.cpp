@@ -57,12 +57,18 @@ Vec3 coriolis_force(const Mat3& mass, const Vec3& nu) {
 
 Vec3 acceleration(const Vessel& vessel, const Current& current, double psi, const Vec3& nu,
                   const Vec3& force) {
-  const Vec3 nu_c = current_velocity(current, psi);
-  const Vec3 nu_c_dot = current_acceleration(current, psi, nu(2));
-  const Vec3 nu_r = nu - nu_c;
-  const Vec3 rhs = force - damping_force(vessel, nu_r) -
-                   coriolis_force(vessel.rigid_body_mass(), nu) -
-                   coriolis_force(vessel.added_mass(), nu_r) + vessel.added_mass() * nu_c_dot;
+  // nu_c and nu_c_dot of eq. (5)–(6) share one sine and cosine of (β_c − ψ).
+  Vec3 nu_r = nu;
+  Vec3 rhs = force;
+  if (current.speed != 0.0) {
+    const double a = current.direction - psi;
+    const double uc_cos = current.speed * std::cos(a), uc_sin = current.speed * std::sin(a);
+    nu_r(0) -= uc_cos;
+    nu_r(1) -= uc_sin;
+    rhs += vessel.added_mass() * Vec3(uc_sin * nu(2), -uc_cos * nu(2), 0.0);  // M_A nu_c_dot
+  }
+  rhs -= damping_force(vessel, nu_r) + coriolis_force(vessel.rigid_body_mass(), nu) +
+         coriolis_force(vessel.added_mass(), nu_r);
   return vessel.mass_matrix_inverse() * rhs;  // eq. (9)
 }
 
