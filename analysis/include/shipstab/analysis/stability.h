@@ -6,6 +6,7 @@
 #include <complex>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "shipstab/analysis/linearize.h"
@@ -14,9 +15,9 @@ namespace shipstab::analysis {
 
 /// Which linearization the eigenvalues are taken of, about straight motion nu = (u0, 0, 0).
 enum class Subsystem {
-  kSwayYaw,  ///< 2×2 (v, r) block of ∂nu_dot/∂nu — eq. (21) for the idealized ship
-  kVelocity, ///< 3×3 ∂nu_dot/∂nu (surge included)
-  kFull,     ///< 6×6 (p, nu) with current; the pose adds zero eigenvalues (x, y, and ψ when U_c=0)
+  kSwayYaw,   ///< 2×2 (v, r) block of ∂nu_dot/∂nu — eq. (21) for the idealized ship
+  kVelocity,  ///< 3×3 ∂nu_dot/∂nu (surge included)
+  kFull,  ///< 6×6 (p, nu) with current; the pose adds zero eigenvalues (x, y, and ψ when U_c=0)
 };
 
 enum class Stability { kStable, kUnstable, kUndetermined };
@@ -44,18 +45,18 @@ double max_real_eigenvalue(const Vessel& vessel, double u0,
                            Subsystem subsystem = Subsystem::kSwayYaw);
 
 enum class CrossingKind {
-  kNone,       ///< stable throughout the range: no crossing
-  kPitchfork,  ///< a real eigenvalue crosses zero (steady-turn branches split off)
-  kHopf,       ///< a complex pair crosses the imaginary axis (oscillatory instability)
+  kNone,                ///< stable throughout the range: no crossing
+  kPitchfork,           ///< a real eigenvalue crosses zero (steady-turn branches split off)
+  kHopf,                ///< a complex pair crosses the imaginary axis (oscillatory instability)
   kUnstableThroughout,  ///< unstable already at the lower end of the range
 };
 std::string_view to_string(CrossingKind kind);
 
 struct CriticalSpeedOptions {
-  double u_min{0.01};    ///< lower end of the search range [m/s], > 0
-  double u_max{20.0};    ///< upper end [m/s], > u_min
-  int n_bracket{64};     ///< grid intervals used to find the first sign change, >= 1
-  double x_tol{1e-13};   ///< relative tolerance of the root in u [-]
+  double u_min{0.01};   ///< lower end of the search range [m/s], > 0
+  double u_max{20.0};   ///< upper end [m/s], > u_min
+  int n_bracket{64};    ///< grid intervals used to find the first sign change, >= 1
+  double x_tol{1e-13};  ///< relative tolerance of the root in u [-]
   int max_iterations{200};
   Subsystem subsystem{Subsystem::kSwayYaw};
   bool is_valid(std::string* why) const;
@@ -79,5 +80,40 @@ struct CriticalSpeedResult {
 
 /// First u in [u_min, u_max] where the largest real eigenvalue changes sign (TOMS 748).
 CriticalSpeedResult critical_speed(const Vessel& vessel, const CriticalSpeedOptions& options = {});
+
+// ---- Added after the agreed API (additions only) -------------------------------------------
+
+/// Eigenvalues of a 2×2 real matrix in closed form (robust quadratic formula: no cancellation
+/// for real roots, λ2 = det/λ1), sorted by descending real part (then descending imaginary).
+std::array<std::complex<double>, 2> eigenvalues_2x2(const Eigen::Matrix2d& a);
+
+/// Resolves a user-facing parameter name to a vessel-file key (vessel.h get/set_parameter):
+/// the keys themselves, or the aliases a11, a22, a33 (→ added_mass.aNN_ratio on the idealized
+/// ship, added_mass.aNN on a general one), L → length (idealized), xg → rigid_body.xg (general).
+/// Throws InvalidInput("unknown parameter 'X' (valid: …)") listing aliases and keys.
+std::string resolve_parameter_key(const VesselSpec& spec, std::string_view name);
+
+/// ∂u_crit/∂(one vessel parameter), by the vessel-file key (aliases accepted).
+struct CriticalSpeedSensitivity {
+  std::string key{};                 ///< the resolved vessel-file key
+  double value{0.0};                 ///< the parameter's value at the base vessel
+  std::optional<double> analytic{};  ///< eq. (24) differentiated by hand, where it applies
+  std::optional<double> numeric{};   ///< central difference of critical_speed (u_crit ± h)
+  double step{0.0};                  ///< h, the difference step in the parameter's unit
+  SolverStatus status{SolverStatus::kInvalid};  ///< kConverged when `numeric` is set
+  std::string message{};
+};
+/// With d22, d33 fixed, u² = d22 d33 / k, k = m11 (a22 − a11), m11 = m + a11:
+///   ∂u/∂a11 = −u/(2k) · ((a22 − a11) − m11),  ∂u/∂a22 = −u/(2k) · m11,  ∂u/∂a33 = 0
+/// (times m for the idealized ship's ratio keys a_ii = ratio · m; the a33 ratio does not enter).
+/// `analytic` is set for these keys when eq. (24) applies and the subsystem is kSwayYaw; other
+/// keys get only `numeric`. The numeric step is h = rel_step · |value| (rel_step if value = 0,
+/// forward difference then, since added masses are ≥ 0). Unknown keys throw InvalidInput.
+CriticalSpeedSensitivity critical_speed_sensitivity(const Vessel& vessel, std::string_view key,
+                                                    const CriticalSpeedOptions& options = {},
+                                                    double rel_step = 1e-4);
+/// The three added-mass sensitivities a11, a22, a33 (in that order).
+std::vector<CriticalSpeedSensitivity> critical_speed_sensitivities(
+    const Vessel& vessel, const CriticalSpeedOptions& options = {}, double rel_step = 1e-4);
 
 }  // namespace shipstab::analysis

@@ -1,0 +1,432 @@
+// Directional stability: eq. (20)–(24) in closed form, eigenvalues of the linearizations about
+// straight motion, and the critical speed by bracketing + TOMS 748.
+#include "shipstab/analysis/stability.h"
+
+#include <fmt/format.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <boost/math/tools/roots.hpp>
+#include <boost/math/tools/toms748_solve.hpp>
+#include <cmath>
+#include <limits>
+
+namespace shipstab::analysis {
+
+std::string_view to_string(Stability s) {
+  switch (s) {
+    case Stability::kStable:
+      return "stable";
+    case Stability::kUnstable:
+      return "unstable";
+    case Stability::kUndetermined:
+      break;
+  }
+  return "undetermined";
+}
+
+Stability classify(double max_real, double scale, double rel_tol) {
+  if (!std::isfinite(max_real)) return Stability::kUndetermined;
+  const double tol = rel_tol * std::abs(scale);
+  if (max_real > tol) return Stability::kUnstable;
+  if (max_real < -tol) return Stability::kStable;
+  return Stability::kUndetermined;
+}
+
+std::string_view to_string(CrossingKind kind) {
+  switch (kind) {
+    case CrossingKind::kNone:
+      return "none";
+    case CrossingKind::kPitchfork:
+      return "pitchfork";
+    case CrossingKind::kHopf:
+      return "hopf";
+    case CrossingKind::kUnstableThroughout:
+      break;
+  }
+  return "unstable-throughout";
+}
+
+std::string_view to_string(SolverStatus s) {
+  switch (s) {
+    case SolverStatus::kConverged:
+      return "converged";
+    case SolverStatus::kNoCrossing:
+      return "no-crossing";
+    case SolverStatus::kNotConverged:
+      return "not-converged";
+    case SolverStatus::kInvalid:
+      break;
+  }
+  return "invalid";
+}
+
+namespace {
+
+// Diagonal M and D_l (x_g = 0 included, since M_RB(1,2) = m x_g) and componentwise drag
+// (isotropic drag adds d22q |u0| to the sway damping at v = 0, which eq. (21) does not have).
+struct Diagonal {
+  double m11, m22, m33, a11, a22, d22, d33;
+};
+std::optional<Diagonal> diagonal_form(const Vessel& vessel) {
+  const Mat3& m = vessel.mass_matrix();
+  const Mat3& d = vessel.linear_damping();
+  const Mat3 off_m = m - Mat3(m.diagonal().asDiagonal());
+  const Mat3 off_d = d - Mat3(d.diagonal().asDiagonal());
+  if (!off_m.isZero(0.0) || !off_d.isZero(0.0)) return std::nullopt;
+  if (vessel.drag_law() == DragLaw::kIsotropic && vessel.quadratic_damping()(1) != 0.0)
+    return std::nullopt;
+  const Mat3& ma = vessel.added_mass();
+  return Diagonal{m(0, 0), m(1, 1), m(2, 2), ma(0, 0), ma(1, 1), d(1, 1), d(2, 2)};
+}
+
+Mat3 straight_jacobian(const Vessel& vessel, double u0) {
+  OperatingPoint op;
+  op.nu << u0, 0.0, 0.0;
+  return velocity_jacobian(vessel, Current{}, op);
+}
+
+bool by_descending_real(const std::complex<double>& a, const std::complex<double>& b) {
+  if (a.real() != b.real()) return a.real() > b.real();
+  return a.imag() > b.imag();
+}
+
+}  // namespace
+
+std::array<std::complex<double>, 2> eigenvalues_2x2(const Eigen::Matrix2d& a) {
+  // λ = m ± sqrt(disc), m = tr/2, disc = ((a00 − a11)/2)² + a01 a10 (no cancellation in disc).
+  const double m = 0.5 * (a(0, 0) + a(1, 1));
+  const double h = 0.5 * (a(0, 0) - a(1, 1));
+  const double disc = h * h + a(0, 1) * a(1, 0);
+  std::array<std::complex<double>, 2> out;
+  if (disc >= 0.0) {
+    const double s = std::sqrt(disc);
+    const double q = m + std::copysign(s, m);  // the larger-magnitude root, no cancellation
+    const double det = a(0, 0) * a(1, 1) - a(0, 1) * a(1, 0);
+    const double l1 = q;
+    const double l2 = q != 0.0 ? det / q : 0.0;
+    out = {std::complex<double>(std::max(l1, l2), 0.0),
+           std::complex<double>(std::min(l1, l2), 0.0)};
+  } else {
+    const double s = std::sqrt(-disc);
+    out = {std::complex<double>(m, s), std::complex<double>(m, -s)};
+  }
+  return out;
+}
+
+std::optional<Eigen::Matrix2d> sway_yaw_matrix_closed_form(const Vessel& vessel, double u0) {
+  const auto d = diagonal_form(vessel);
+  if (!d) return std::nullopt;
+  Eigen::Matrix2d a;
+  a << d->d22 / d->m22, d->m11 * u0 / d->m22, (d->a22 - d->a11) * u0 / d->m33, d->d33 / d->m33;
+  return Eigen::Matrix2d(-a);  // eq. (21)
+}
+
+std::optional<std::array<double, 2>> sway_yaw_eigenvalues_closed_form(const Vessel& vessel,
+                                                                      double u0) {
+  const auto d = diagonal_form(vessel);
+  if (!d) return std::nullopt;
+  const double alpha = d->d22 / d->m22, delta = d->d33 / d->m33;
+  const double disc = (alpha - delta) * (alpha - delta) +
+                      4.0 * d->m11 * (d->a22 - d->a11) * u0 * u0 / (d->m33 * d->m22);
+  if (disc < 0.0) return std::nullopt;  // a22 < a11 at high speed: complex pair, not eq. (22)
+  const double root = 0.5 * std::sqrt(disc);
+  const double mid = -0.5 * (alpha + delta);
+  return std::array<double, 2>{mid + root, mid - root};  // eq. (22)
+}
+
+std::optional<double> critical_speed_closed_form(const Vessel& vessel) {
+  const auto d = diagonal_form(vessel);
+  if (!d || !(d->a22 > d->a11)) return std::nullopt;
+  return std::sqrt(d->d22 * d->d33 / (d->m11 * (d->a22 - d->a11)));  // eq. (24)
+}
+
+namespace {
+
+// 6×6 eigenvalues at straight motion; x and y never enter the dynamics (their columns of A are
+// zero), and with U_c = 0 neither does ψ in the velocity rows: those are structural zeros.
+std::vector<std::complex<double>> full_eigenvalues(const Vessel& vessel, double u0,
+                                                   bool keep_structural) {
+  OperatingPoint op;
+  op.nu << u0, 0.0, 0.0;
+  const LinearModel6 lin = linearize_full_taylor(vessel, Current{}, op);
+  std::vector<std::complex<double>> out;
+  if (keep_structural) {
+    const Eigen::EigenSolver<Mat6> es(lin.A, false);
+    for (int i = 0; i < 6; ++i) out.push_back(es.eigenvalues()(i));
+  } else {
+    // Deflate: det(λI − A) = λ² det(λI − A_ψν) (x, y columns zero); and if the ψ column of A_ψν
+    // is zero, another factor λ leaves the velocity block.
+    const Eigen::Matrix4d a4 = lin.A.block<4, 4>(2, 2);
+    if (a4.col(0).isZero(0.0)) {
+      const Eigen::EigenSolver<Mat3> es(a4.block<3, 3>(1, 1), false);
+      for (int i = 0; i < 3; ++i) out.push_back(es.eigenvalues()(i));
+    } else {
+      const Eigen::EigenSolver<Eigen::Matrix4d> es(a4, false);
+      for (int i = 0; i < 4; ++i) out.push_back(es.eigenvalues()(i));
+    }
+  }
+  std::sort(out.begin(), out.end(), by_descending_real);
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::complex<double>> eigenvalues_at(const Vessel& vessel, double u0,
+                                                 Subsystem subsystem) {
+  switch (subsystem) {
+    case Subsystem::kSwayYaw: {
+      const auto e = eigenvalues_2x2(straight_jacobian(vessel, u0).block<2, 2>(1, 1));
+      return {e[0], e[1]};
+    }
+    case Subsystem::kVelocity: {
+      const Eigen::EigenSolver<Mat3> es(straight_jacobian(vessel, u0), false);
+      std::vector<std::complex<double>> out(3);
+      for (int i = 0; i < 3; ++i) out[static_cast<std::size_t>(i)] = es.eigenvalues()(i);
+      std::sort(out.begin(), out.end(), by_descending_real);
+      return out;
+    }
+    case Subsystem::kFull:
+      break;
+  }
+  return full_eigenvalues(vessel, u0, true);
+}
+
+double max_real_eigenvalue(const Vessel& vessel, double u0, Subsystem subsystem) {
+  if (subsystem == Subsystem::kSwayYaw) {
+    return eigenvalues_2x2(straight_jacobian(vessel, u0).block<2, 2>(1, 1))[0].real();
+  }
+  const auto e = subsystem == Subsystem::kFull ? full_eigenvalues(vessel, u0, false)
+                                               : eigenvalues_at(vessel, u0, subsystem);
+  return e.front().real();
+}
+
+bool CriticalSpeedOptions::is_valid(std::string* why) const {
+  auto fail = [&](std::string text) {
+    if (why) *why = std::move(text);
+    return false;
+  };
+  if (!std::isfinite(u_min) || !(u_min > 0.0))
+    return fail(fmt::format("u_min must be finite and > 0, got {}", u_min));
+  if (!std::isfinite(u_max) || !(u_max > u_min))
+    return fail(fmt::format("u_max must be finite and > u_min = {}, got {}", u_min, u_max));
+  if (n_bracket < 1) return fail(fmt::format("n_bracket must be >= 1, got {}", n_bracket));
+  if (!std::isfinite(x_tol) || !(x_tol > 0.0) || !(x_tol < 1.0))
+    return fail(fmt::format("x_tol must be in (0, 1), got {}", x_tol));
+  if (max_iterations < 1)
+    return fail(fmt::format("max_iterations must be >= 1, got {}", max_iterations));
+  return true;
+}
+
+std::string CriticalSpeedResult::brief_report() const {
+  std::string out = fmt::format("critical speed: {}", to_string(status));
+  if (u_crit) out += fmt::format(", u_crit = {:.12g} m/s ({})", *u_crit, to_string(kind));
+  if (closed_form) out += fmt::format(", eq. (24) = {:.12g} m/s", *closed_form);
+  out += fmt::format(", {} iterations, {} evaluations, residual {:.3g} 1/s", iterations,
+                     evaluations, residual);
+  if (!message.empty()) out += "; " + message;
+  return out;
+}
+
+CriticalSpeedResult critical_speed(const Vessel& vessel, const CriticalSpeedOptions& options) {
+  CriticalSpeedResult res;
+  if (std::string why; !options.is_valid(&why)) {
+    res.status = SolverStatus::kInvalid;
+    res.message = "invalid options: " + why;
+    return res;
+  }
+  if (options.subsystem == Subsystem::kSwayYaw)
+    res.closed_form = critical_speed_closed_form(vessel);
+  auto f = [&](double u) {
+    ++res.evaluations;
+    return max_real_eigenvalue(vessel, u, options.subsystem);
+  };
+  const double du = (options.u_max - options.u_min) / options.n_bracket;
+  double a = options.u_min, fa = f(a);
+  if (!std::isfinite(fa)) {
+    res.status = SolverStatus::kNotConverged;
+    res.message = fmt::format("max Re λ is not finite at u = {} m/s", a);
+    return res;
+  }
+  if (fa > 0.0) {
+    res.status = SolverStatus::kNoCrossing;
+    res.kind = CrossingKind::kUnstableThroughout;
+    res.residual = fa;
+    res.message = fmt::format(
+        "unstable throughout the range: max Re λ = {:.6g} 1/s > 0 already at "
+        "u_min = {} m/s",
+        fa, options.u_min);
+    return res;
+  }
+  double b = a, fb = fa;
+  bool bracketed = false;
+  for (int i = 1; i <= options.n_bracket; ++i) {
+    b = i == options.n_bracket ? options.u_max : options.u_min + i * du;
+    fb = f(b);
+    if (!std::isfinite(fb)) {
+      res.status = SolverStatus::kNotConverged;
+      res.message = fmt::format("max Re λ is not finite at u = {} m/s", b);
+      return res;
+    }
+    if (fb > 0.0) {
+      bracketed = true;
+      break;
+    }
+    a = b;
+    fa = fb;
+  }
+  if (!bracketed) {
+    res.status = SolverStatus::kNoCrossing;
+    res.kind = CrossingKind::kNone;
+    res.residual = fb;
+    res.message = fmt::format(
+        "stable throughout the range [{}, {}] m/s (max Re λ ≤ 0 on {} "
+        "intervals)",
+        options.u_min, options.u_max, options.n_bracket);
+    return res;
+  }
+  // TOMS 748 on [a, b] with f(a) ≤ 0 < f(b); eps_tolerance(bits) stops when the bracket's
+  // relative width is ≤ 2^(1−bits), so bits = ceil(1 − log2(x_tol)), capped at double's digits.
+  const int digits = std::numeric_limits<double>::digits;
+  const int bits = std::min(digits, static_cast<int>(std::ceil(1.0 - std::log2(options.x_tol))));
+  boost::math::tools::eps_tolerance<double> tol(static_cast<unsigned>(bits));
+  std::uintmax_t max_iter = static_cast<std::uintmax_t>(options.max_iterations);
+  std::pair<double, double> bracket{a, b};
+  try {
+    if (fa == 0.0) {
+      bracket = {a, a};
+      max_iter = 0;
+    } else {
+      bracket = boost::math::tools::toms748_solve(f, a, b, fa, fb, tol, max_iter);
+    }
+  } catch (const std::exception& e) {
+    res.status = SolverStatus::kNotConverged;
+    res.message = fmt::format("TOMS 748 failed on [{}, {}] m/s: {}", a, b, e.what());
+    return res;
+  }
+  res.iterations = static_cast<int>(max_iter);
+  const double u = 0.5 * (bracket.first + bracket.second);
+  const auto eig = eigenvalues_at(vessel, u, options.subsystem);
+  res.evaluations += 1;
+  res.residual = max_real_eigenvalue(vessel, u, options.subsystem);
+  if (max_iter >= static_cast<std::uintmax_t>(options.max_iterations) &&
+      !tol(bracket.first, bracket.second)) {
+    res.status = SolverStatus::kNotConverged;
+    res.message =
+        fmt::format("iteration cap {} reached with bracket [{:.15g}, {:.15g}] m/s (x_tol {})",
+                    options.max_iterations, bracket.first, bracket.second, options.x_tol);
+    return res;
+  }
+  // The crossing eigenvalue: the one with the largest real part (structural zeros of kFull
+  // excluded by comparing with the deflated maximum).
+  std::complex<double> crossing = eig.front();
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& l : eig) {
+    const double dist = std::abs(l.real() - res.residual);
+    if (dist < best) {
+      best = dist;
+      crossing = l;
+    }
+  }
+  double scale = 0.0;
+  for (const auto& l : eig) scale = std::max(scale, std::abs(l));
+  res.kind =
+      std::abs(crossing.imag()) <= 1e-9 * scale ? CrossingKind::kPitchfork : CrossingKind::kHopf;
+  res.u_crit = u;
+  res.status = SolverStatus::kConverged;
+  res.message =
+      fmt::format("max Re λ changes sign at u = {:.12g} m/s ({} crossing)", u, to_string(res.kind));
+  return res;
+}
+
+// ---- parameter names and sensitivities ------------------------------------------------------
+
+std::string resolve_parameter_key(const VesselSpec& spec, std::string_view name) {
+  const bool ideal = spec.is_idealized();
+  std::string key(name);
+  if (name == "a11" || name == "a22" || name == "a33")
+    key = fmt::format("added_mass.{}{}", name, ideal ? "_ratio" : "");
+  else if (name == "L" && ideal)
+    key = "length";
+  else if (name == "xg" && !ideal)
+    key = "rigid_body.xg";
+  const auto names = parameter_names(spec);
+  if (std::find(names.begin(), names.end(), key) != names.end()) return key;
+  std::string valid = ideal ? "a11, a22, a33, L" : "a11, a22, a33, xg";
+  for (const auto& n : names) valid += ", " + n;
+  throw InvalidInput(fmt::format("unknown {} vessel parameter '{}' (valid: {})",
+                                 ideal ? "idealized" : "general", name, valid));
+}
+
+namespace {
+
+std::optional<double> analytic_sensitivity(const Vessel& vessel, const std::string& key,
+                                           const CriticalSpeedOptions& options) {
+  if (options.subsystem != Subsystem::kSwayYaw) return std::nullopt;
+  const auto d = diagonal_form(vessel);
+  const auto u = critical_speed_closed_form(vessel);
+  if (!d || !u) return std::nullopt;
+  // u² = d22 d33 / k, k = m11 (a22 − a11), m11 = m + a11  ⇒  ∂u/∂a = −u/(2k) ∂k/∂a with
+  // ∂k/∂a11 = (a22 − a11) − m11, ∂k/∂a22 = m11; m33 does not appear in eq. (24).
+  const double k = d->m11 * (d->a22 - d->a11);
+  const double du_da11 = -*u / (2.0 * k) * ((d->a22 - d->a11) - d->m11);
+  const double du_da22 = -*u / (2.0 * k) * d->m11;
+  const double m = vessel.mass();
+  if (key == "added_mass.a11_ratio") return du_da11 * m;  // a11 = ratio · m
+  if (key == "added_mass.a22_ratio") return du_da22 * m;
+  if (key == "added_mass.a33_ratio") return 0.0;
+  if (key == "added_mass.a11") return du_da11;
+  if (key == "added_mass.a22") return du_da22;
+  if (key == "added_mass.a33") return 0.0;
+  return std::nullopt;
+}
+
+}  // namespace
+
+CriticalSpeedSensitivity critical_speed_sensitivity(const Vessel& vessel, std::string_view key,
+                                                    const CriticalSpeedOptions& options,
+                                                    double rel_step) {
+  CriticalSpeedSensitivity s;
+  s.key = resolve_parameter_key(vessel.spec(), key);
+  s.value = get_parameter(vessel.spec(), s.key);
+  s.analytic = analytic_sensitivity(vessel, s.key, options);
+  if (!std::isfinite(rel_step) || !(rel_step > 0.0) || !(rel_step < 0.1))
+    throw InvalidInput(fmt::format("sensitivity rel_step must be in (0, 0.1), got {}", rel_step));
+  const bool forward = s.value == 0.0;
+  s.step = forward ? rel_step : rel_step * std::abs(s.value);
+  auto u_at = [&](double value) -> std::optional<double> {
+    VesselSpec spec = vessel.spec();
+    set_parameter(spec, s.key, value);
+    const CriticalSpeedResult r = critical_speed(Vessel(spec), options);
+    if (!r.usable()) {
+      s.status = r.status;
+      s.message = fmt::format("critical speed at {} = {}: {}", s.key, value, r.message);
+      return std::nullopt;
+    }
+    return r.u_crit;
+  };
+  try {
+    const auto up = u_at(s.value + s.step);
+    if (!up) return s;
+    const auto down = forward ? u_at(s.value) : u_at(s.value - s.step);
+    if (!down) return s;
+    s.numeric = (*up - *down) / (forward ? s.step : 2.0 * s.step);
+  } catch (const InvalidInput& e) {
+    s.status = SolverStatus::kInvalid;
+    s.message = fmt::format("perturbed vessel ({} ± {}) is invalid: {}", s.key, s.step, e.what());
+    return s;
+  }
+  s.status = SolverStatus::kConverged;
+  s.message = forward ? "forward difference (value 0)" : "central difference";
+  return s;
+}
+
+std::vector<CriticalSpeedSensitivity> critical_speed_sensitivities(
+    const Vessel& vessel, const CriticalSpeedOptions& options, double rel_step) {
+  std::vector<CriticalSpeedSensitivity> out;
+  for (const char* k : {"a11", "a22", "a33"})
+    out.push_back(critical_speed_sensitivity(vessel, k, options, rel_step));
+  return out;
+}
+
+}  // namespace shipstab::analysis
