@@ -1,11 +1,107 @@
-// Placeholder: the 'report' verb is being built (see the open issue); it fails honestly until then.
+// `shipstab report`: runs every analysis on one vessel and writes DIR/index.html (a
+// self-contained stability report), DIR/report.json, CSV tables and every figure (NAME.dat +
+// NAME.gp, and NAME.png/NAME.svg when gnuplot is available). Progress goes to stderr; the
+// path of the page is printed on stdout. The work is in plots/report.h.
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
 #include "cli_common.h"
+#include "shipstab/plots/report.h"
+#include "shipstab/vessel_io.h"
 
 namespace shipstab::cli {
 
+namespace {
+
+struct ReportArgs {
+  VesselOptions vessel{};
+  std::string out_dir{"report"};
+  bool no_plots{false};
+  std::string scenario{};
+  double tune_target{3.0};
+};
+
+// Fails early (exit 2, naming --out-dir) when the folder cannot be used or created.
+void check_out_dir(const std::string& out_dir) {
+  namespace fs = std::filesystem;
+  if (out_dir.empty()) throw UsageError("--out-dir: must not be empty");
+  const fs::path dir(out_dir);
+  std::error_code ec;
+  if (fs::exists(dir, ec)) {
+    if (!fs::is_directory(dir, ec))
+      throw UsageError(fmt::format("--out-dir '{}': exists and is not a folder", out_dir));
+    if (::access(dir.c_str(), W_OK | X_OK) != 0)
+      throw UsageError(fmt::format("--out-dir '{}': folder is not writable", out_dir));
+    return;
+  }
+  fs::path parent = dir.has_parent_path() ? dir.parent_path() : fs::path(".");
+  while (!parent.empty() && !fs::exists(parent, ec) && parent.has_parent_path() &&
+         parent != parent.parent_path())
+    parent = parent.parent_path();
+  if (!fs::is_directory(parent, ec) || ::access(parent.c_str(), W_OK | X_OK) != 0)
+    throw UsageError(fmt::format("--out-dir '{}': cannot create it (folder '{}' is not writable)",
+                                 out_dir, parent.string()));
+}
+
+std::string quote_arg(const std::string& s) {
+  if (!s.empty() && s.find_first_of(" \t'\"\\$`") == std::string::npos) return s;
+  std::string out = "'";
+  for (const char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+void run(const ReportArgs& a) {
+  check_out_dir(a.out_dir);
+  if (!(a.tune_target > 0.0))
+    throw UsageError(fmt::format("--tune-target must be > 0 m/s, got {}", num(a.tune_target)));
+  const VesselSpec spec = resolve_spec(a.vessel);
+  plots::ReportOptions o;
+  o.out_dir = a.out_dir;
+  o.plots = !a.no_plots;
+  o.tune_target_u_crit = a.tune_target;
+  if (!a.scenario.empty()) o.scenario = load_scenario(a.scenario);
+  std::string cmd = "shipstab report";
+  if (!a.vessel.file.empty()) cmd += " --vessel " + quote_arg(a.vessel.file);
+  for (const auto& s : a.vessel.overrides) cmd += " --set " + quote_arg(s);
+  if (!a.scenario.empty()) cmd += " --scenario " + quote_arg(a.scenario);
+  cmd += " --out-dir " + quote_arg(a.out_dir);
+  if (a.tune_target != 3.0) cmd += " --tune-target " + num(a.tune_target);
+  if (a.no_plots) cmd += " --no-plots";
+  o.command_line = cmd;
+  o.progress = [](const std::string& line) { std::cerr << "shipstab report: " << line << '\n'; };
+  const auto result = plots::write_report(spec, o);
+  std::cerr << fmt::format("shipstab report: done in {:.2f} s ({} figures rendered, {} notes)\n",
+                           result.seconds, result.render.rendered, result.warnings.size());
+  std::cout << result.index_html.string() << '\n';
+}
+
+}  // namespace
+
 void register_report(CLI::App& app) {
-  auto* verb = app.add_subcommand("report", "(not yet available)");
-  verb->callback([] { throw NumericalFailure("verb 'report' is not implemented yet"); });
+  auto args = std::make_shared<ReportArgs>();
+  auto* verb = app.add_subcommand(
+      "report",
+      "Run every analysis and write DIR/index.html: a self-contained stability report (vessel "
+      "parameters and matrices, the note's numbers beside the computed ones, eigenvalues, "
+      "critical speed, steady turns and folds, pivot point, the note's example simulation, a "
+      "tuning example and every figure), plus DIR/report.json, CSV tables and each figure as "
+      "NAME.dat + NAME.gp (+ PNG/SVG when gnuplot is on PATH). Prints the page's path.");
+  add_vessel_options(*verb, args->vessel);
+  verb->add_option("--out-dir", args->out_dir,
+                   "Output folder, created if missing (its parent must exist) [default: report]");
+  verb->add_flag("--no-plots", args->no_plots,
+                 "Do not run gnuplot: write tables, data (.dat) and scripts (.gp) only");
+  verb->add_option("--scenario", args->scenario,
+                   "Scenario file (TOML) of the example simulation [default: the note's example "
+                   "built in, = data/scenarios/note_example.toml]; the report's vessel is used");
+  verb->add_option("--tune-target", args->tune_target,
+                   "Critical speed [m/s] the tuning example aims for by tuning a22, > 0 "
+                   "[default: 3]");
+  verb->callback([args] { run(*args); });
 }
 
 }  // namespace shipstab::cli

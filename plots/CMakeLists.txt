@@ -7,6 +7,7 @@ target_include_directories(shipstab_plots PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(shipstab_plots PUBLIC shipstab_analysis PRIVATE fmt::fmt Boost::iostreams
-                                            Boost::filesystem Boost::system)
+                                            Boost::filesystem Boost::system
+                                            nlohmann_json::nlohmann_json)
 shipstab_project_options(shipstab_plots)
 target_compile_definitions(shipstab_plots PRIVATE SHIPSTAB_VERSION="${PROJECT_VERSION}")
