@@ -254,8 +254,8 @@ ReportResult write_report(const VesselSpec& spec, const ReportOptions& options) 
   if (!crit.usable()) warn("critical speed: " + crit.brief_report());
   // Reference speed for the eigenvalue table and the turn speeds: the numerical u_crit, else
   // eq. (24), else the note's 4.56 m/s (stated in the warnings above).
-  const double u_ref = crit.usable() && crit.u_crit ? crit.u_crit.value_or(kNaN)
-                                                    : u_crit_cf.value_or(4.56);
+  const double u_ref =
+      crit.usable() && crit.u_crit ? crit.u_crit.value_or(kNaN) : u_crit_cf.value_or(4.56);
   {
     json jc;
     jc["status"] = std::string(an::to_string(crit.status));
@@ -404,10 +404,21 @@ ReportResult write_report(const VesselSpec& spec, const ReportOptions& options) 
   // ---- steady turns, folds, pivot ------------------------------------------------------
   progress("steady-turn branches and pivot point");
   const std::vector<double> turn_speeds = {0.5 * u_ref, 0.8 * u_ref, 1.15 * u_ref, 1.4 * u_ref};
-  const double r_max =
+  const double r_max_wide =
       0.6 * u_hi /
       (vessel.spec().is_idealized() ? std::get<IdealizedShipInputs>(spec.inputs).length : 100.0);
+  double r_max = r_max_wide;
   Turns turns = turn_branches(vessel, turn_speeds, r_max, 161);
+  {
+    // Zoom on the hysteresis loop: 3x the largest fold yaw rate, when there are folds.
+    double r_fold = 0.0;
+    for (const auto& b : turns.branches)
+      for (const auto& f : b.folds) r_fold = std::max(r_fold, std::abs(f.nu(2)));
+    if (r_fold > 0 && 3 * r_fold < r_max) {
+      r_max = 3 * r_fold;
+      turns = turn_branches(vessel, turn_speeds, r_max, 161);
+    }
+  }
   for (const auto& p : turns.problems) warn(p);
   std::string turn_rows, pivot_rows;
   J["steady_turns"] = json::array();
