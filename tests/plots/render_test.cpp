@@ -1,0 +1,226 @@
+// Tests of the figure model and the gnuplot renderer (plots/src/render.cpp, figure.cpp).
+#include "shipstab/plots/render.h"
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+#include "plots/image_check.h"
+
+namespace fs = std::filesystem;
+using namespace shipstab::plots;
+using shipstab::test::png_info;
+using shipstab::test::read_all;
+using shipstab::test::svg_ok;
+
+namespace {
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d =
+      fs::temp_directory_path() / fmt::format("shipstab_plots_{}_{}", name, ::getpid());
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// A two-panel figure: a sine line with a NaN gap, dashed and point series, a vertical line and
+// a marker, and a 3×2 map.
+Figure sample_figure() {
+  Figure f;
+  f.name = "sample";
+  f.title = "sample figure sigma_1";
+  f.width = 640;
+  f.height = 400;
+  f.columns = 2;
+  Panel a;
+  a.title = "sine";
+  a.x_label = "t [s]";
+  a.y_label = "y [m]";
+  Series s;
+  s.title = "sin t";
+  for (int i = 0; i <= 20; ++i) {
+    s.x.push_back(0.1 * i);
+    s.y.push_back(i == 10 ? std::numeric_limits<double>::quiet_NaN() : std::sin(0.1 * i));
+  }
+  a.series.push_back(s);
+  Series d = s;
+  d.title = "dashed";
+  d.style = Style::kDashed;
+  a.series.push_back(d);
+  a.vertical_lines.push_back({1.0, "x = 1", true});
+  a.markers.push_back({0.5, std::sin(0.5), "marker"});
+  Panel b;
+  b.title = "map";
+  b.x_label = "u0 [m/s]";
+  b.y_label = "a22/m [-]";
+  MapData m;
+  m.x = {0.0, 1.0, 2.0};
+  m.y = {0.0, 1.0};
+  m.z = {-1, 0, 1, -2, 0, 2};
+  m.z_label = "z [1/s]";
+  b.map = m;
+  f.panels = {a, b};
+  return f;
+}
+
+std::size_t count(const std::string& s, const std::string& what) {
+  std::size_t n = 0;
+  for (auto p = s.find(what); p != std::string::npos; p = s.find(what, p + 1)) ++n;
+  return n;
+}
+
+bool has_temp_files(const fs::path& dir) {
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().filename().string().front() == '.') return true;
+  return false;
+}
+
+}  // namespace
+
+TEST(Figure, ValidatesNameSizesAndMap) {
+  Figure f = sample_figure();
+  std::string why;
+  EXPECT_TRUE(f.is_valid(&why)) << why;
+  Figure bad = f;
+  bad.name = "a b";
+  EXPECT_FALSE(bad.is_valid(&why));
+  bad = f;
+  bad.panels[0].series[0].y.pop_back();
+  EXPECT_FALSE(bad.is_valid(&why));
+  EXPECT_NE(why.find("21 x values, 20 y values"), std::string::npos) << why;
+  bad = f;
+  bad.panels[1].map->z.pop_back();
+  EXPECT_FALSE(bad.is_valid(&why));
+  bad = f;
+  bad.width = 100;
+  EXPECT_FALSE(bad.is_valid(&why));
+}
+
+TEST(Render, DataBlocksAndGaps) {
+  const Figure f = sample_figure();
+  const std::string dat = data_text(f);
+  // 2 series + 1 map = 3 blocks, each ending in two blank lines ("\n\n\n" after the last row).
+  EXPECT_EQ(count(dat, "# block "), 3u);
+  // The NaN at i = 10 becomes a single blank line inside block 0: 10 rows, gap, 10 rows.
+  const auto b0 = dat.find("# block 0");
+  const auto b1 = dat.find("# block 1");
+  const std::string block0 = dat.substr(b0, b1 - b0);
+  EXPECT_EQ(count(block0, "\n"), 1u + 20u + 1u + 2u);  // header, rows, gap, separator
+  EXPECT_EQ(block0.find("nan"), std::string::npos);
+  // The map: 3 × 2 rows of "x y z" with a blank line after each y row.
+  EXPECT_NE(dat.find("2 1 2\n\n"), std::string::npos);
+  const std::string gp = script_text(f);
+  EXPECT_NE(gp.find("set terminal pngcairo noenhanced size 640,400"), std::string::npos);
+  EXPECT_NE(gp.find("set terminal svg noenhanced size 640,400"), std::string::npos);
+  EXPECT_NE(gp.find("data index 2 using 1:2:3 with image"), std::string::npos);
+  EXPECT_NE(gp.find("if (!exists(\"png_out\")) png_out = 'sample.png'"), std::string::npos);
+}
+
+TEST(Render, FindGnuplotSearchesPath) {
+  const fs::path dir = fresh_dir("path");
+  EXPECT_FALSE(find_gnuplot(dir.string()).has_value());
+  EXPECT_FALSE(find_gnuplot("").has_value());
+  const fs::path fake = dir / "gnuplot";
+  std::ofstream(fake) << "#!/bin/sh\nexit 0\n";
+  fs::permissions(fake, fs::perms::owner_all);
+  const auto found = find_gnuplot("/nonexistent:" + dir.string());
+  ASSERT_TRUE(found.has_value());
+  EXPECT_EQ(*found, fake);
+  fs::remove_all(dir);
+}
+
+TEST(Render, RendersPngAndSvgWithGnuplot) {
+  if (!find_gnuplot()) GTEST_SKIP() << "gnuplot not installed (Debian: gnuplot-nox)";
+  const fs::path dir = fresh_dir("render");
+  const auto summary = render_figures({sample_figure()}, dir);
+  ASSERT_EQ(summary.figures.size(), 1u);
+  EXPECT_EQ(summary.figures[0].status, RenderStatus::kRendered) << summary.figures[0].message;
+  EXPECT_EQ(summary.rendered, 1);
+  EXPECT_EQ(summary.processes, 1);
+  const auto png = png_info(dir / "sample.png");
+  EXPECT_TRUE(png.signature_ok);
+  EXPECT_EQ(png.width, 640u);
+  EXPECT_EQ(png.height, 400u);
+  EXPECT_GT(png.bytes, 5000u);
+  EXPECT_TRUE(svg_ok(dir / "sample.svg"));
+  // noenhanced: the underscore stays literal in the SVG text.
+  EXPECT_NE(read_all(dir / "sample.svg").find("sigma_1"), std::string::npos);
+  EXPECT_FALSE(has_temp_files(dir));
+  // The script is standalone: re-running it in the folder re-creates the PNG.
+  fs::remove(dir / "sample.png");
+  const std::string cmd = fmt::format("cd '{}' && gnuplot sample.gp 2>/dev/null", dir.string());
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  EXPECT_EQ(png_info(dir / "sample.png").width, 640u);
+  fs::remove_all(dir);
+}
+
+TEST(Render, FailedGnuplotLeavesNoImage) {
+  // A fake gnuplot that writes half a PNG to the requested output and fails: the renderer must
+  // report the failure with the error line and leave neither the partial file nor a temp file.
+  const fs::path dir = fresh_dir("fail");
+  const fs::path bin = dir / "bin";
+  fs::create_directories(bin);
+  const fs::path fake = bin / "gnuplot";
+  std::ofstream(fake) << "#!/bin/sh\n"
+                         "out=$(echo \"$2\" | sed \"s/png_out='\\([^']*\\)'.*/\\1/\")\n"
+                         "printf 'half' > \"$out\"\n"
+                         "echo 'line 3: undefined variable: oops' >&2\n"
+                         "exit 1\n";
+  fs::permissions(fake, fs::perms::owner_all);
+  const fs::path out = dir / "out";
+  fs::create_directories(out);
+  RenderOptions o;
+  o.gnuplot = fake;
+  const auto summary = render_figures({sample_figure()}, out, o);
+  ASSERT_EQ(summary.figures.size(), 1u);
+  EXPECT_EQ(summary.figures[0].status, RenderStatus::kFailed);
+  EXPECT_EQ(summary.figures[0].exit_code, 1);
+  EXPECT_NE(summary.figures[0].message.find("undefined variable: oops"), std::string::npos)
+      << summary.figures[0].message;
+  EXPECT_EQ(summary.failed, 1);
+  EXPECT_FALSE(fs::exists(out / "sample.png"));
+  EXPECT_FALSE(fs::exists(out / "sample.svg"));
+  EXPECT_TRUE(fs::exists(out / "sample.dat"));
+  EXPECT_TRUE(fs::exists(out / "sample.gp"));
+  EXPECT_FALSE(has_temp_files(out));
+  fs::remove_all(dir);
+}
+
+TEST(Render, MissingGnuplotAndNoPlotsWriteDataOnly) {
+  const fs::path dir = fresh_dir("nogp");
+  RenderOptions none;
+  none.run_gnuplot = false;
+  const auto s1 = render_figures({sample_figure()}, dir, none);
+  EXPECT_EQ(s1.figures[0].status, RenderStatus::kSkipped);
+  EXPECT_EQ(s1.processes, 0);
+  EXPECT_TRUE(fs::exists(dir / "sample.dat"));
+  EXPECT_FALSE(fs::exists(dir / "sample.png"));
+  const char* old = std::getenv("PATH");
+  const std::string saved = old ? old : "";
+  ::setenv("PATH", "/nonexistent", 1);
+  const auto s2 = render_figures({sample_figure()}, dir);
+  ::setenv("PATH", saved.c_str(), 1);
+  EXPECT_EQ(s2.figures[0].status, RenderStatus::kGnuplotMissing);
+  EXPECT_NE(s2.message.find("gnuplot not found"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir / "sample.png"));
+  fs::remove_all(dir);
+}
+
+TEST(Render, InvalidFigureIsReportedNotWritten) {
+  const fs::path dir = fresh_dir("invalid");
+  Figure f = sample_figure();
+  f.name = "bad name";
+  RenderOptions o;
+  o.run_gnuplot = false;
+  const auto s = render_figures({f}, dir, o);
+  EXPECT_EQ(s.figures[0].status, RenderStatus::kInvalid);
+  EXPECT_EQ(s.failed, 1);
+  EXPECT_TRUE(fs::is_empty(dir));
+  fs::remove_all(dir);
+}
