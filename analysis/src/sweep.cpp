@@ -1,0 +1,275 @@
+// Eigenvalue sweeps: fixed-size kernels (2×2 closed form, Eigen 3×3), std::thread workers over
+// contiguous chunks, delivery in grid order.
+#include "shipstab/analysis/sweep.h"
+
+#include <fmt/format.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <iterator>
+#include <memory>
+#include <optional>
+#include <thread>
+
+namespace shipstab::analysis {
+
+int eigenvalue_count(Subsystem subsystem) {
+  switch (subsystem) {
+    case Subsystem::kSwayYaw:
+      return 2;
+    case Subsystem::kVelocity:
+      return 3;
+    case Subsystem::kFull:
+      break;
+  }
+  return 6;
+}
+
+double grid_value(double lo, double hi, long n, long i) {
+  if (n <= 1) return lo;
+  if (i == n - 1) return hi;
+  return lo + (hi - lo) * static_cast<double>(i) / static_cast<double>(n - 1);
+}
+
+bool SweepOptions::is_valid(std::string* why) const {
+  auto fail = [&](std::string text) {
+    if (why) *why = std::move(text);
+    return false;
+  };
+  if (!std::isfinite(u_min) || !std::isfinite(u_max)) return fail("u_min and u_max must be finite");
+  if (n_u < 1) return fail(fmt::format("n_u must be >= 1, got {}", n_u));
+  if (n_u > 1 && !(u_min < u_max))
+    return fail(fmt::format("u_min = {} must be less than u_max = {}", u_min, u_max));
+  if (parameters.size() > 2)
+    return fail(fmt::format("at most 2 parameter axes, got {}", parameters.size()));
+  for (const auto& p : parameters) {
+    if (!std::isfinite(p.from) || !std::isfinite(p.to))
+      return fail(fmt::format("parameter '{}': from and to must be finite", p.name));
+    if (p.n < 1) return fail(fmt::format("parameter '{}': n must be >= 1, got {}", p.name, p.n));
+    if (p.n > 1 && !(p.from < p.to))
+      return fail(
+          fmt::format("parameter '{}': from = {} must be less than to = {}", p.name, p.from, p.to));
+  }
+  if (shard_count < 1) return fail(fmt::format("shard count must be >= 1, got {}", shard_count));
+  if (shard_index < 0 || shard_index >= shard_count)
+    return fail(fmt::format("shard index {} must be in [0, {})", shard_index, shard_count));
+  if (chunk_points < 1) return fail(fmt::format("chunk_points must be >= 1, got {}", chunk_points));
+  return true;
+}
+
+namespace {
+
+bool by_descending_real(const std::complex<double>& a, const std::complex<double>& b) {
+  if (a.real() != b.real()) return a.real() > b.real();
+  return a.imag() > b.imag();
+}
+
+void compute_point(const Vessel& vessel, Subsystem subsystem, SweepPoint& pt) {
+  OperatingPoint op;
+  op.nu << pt.u0, 0.0, 0.0;
+  double scale = 0.0;
+  switch (subsystem) {
+    case Subsystem::kSwayYaw: {
+      const Mat3 a = velocity_jacobian(vessel, Current{}, op);
+      const auto e = eigenvalues_2x2(a.block<2, 2>(1, 1));
+      pt.eigenvalues[0] = e[0];
+      pt.eigenvalues[1] = e[1];
+      pt.max_real = e[0].real();
+      scale = std::max(std::abs(e[0]), std::abs(e[1]));
+      break;
+    }
+    case Subsystem::kVelocity: {
+      const Mat3 a = velocity_jacobian(vessel, Current{}, op);
+      const Eigen::EigenSolver<Mat3> es(a, false);
+      for (int i = 0; i < 3; ++i) pt.eigenvalues[static_cast<std::size_t>(i)] = es.eigenvalues()(i);
+      std::sort(pt.eigenvalues.begin(), pt.eigenvalues.begin() + 3, by_descending_real);
+      pt.max_real = pt.eigenvalues[0].real();
+      for (int i = 0; i < 3; ++i)
+        scale = std::max(scale, std::abs(pt.eigenvalues[static_cast<std::size_t>(i)]));
+      break;
+    }
+    case Subsystem::kFull: {
+      const auto e = eigenvalues_at(vessel, pt.u0, Subsystem::kFull);
+      for (std::size_t i = 0; i < 6; ++i) {
+        pt.eigenvalues[i] = e[i];
+        scale = std::max(scale, std::abs(e[i]));
+      }
+      pt.max_real = max_real_eigenvalue(vessel, pt.u0, Subsystem::kFull);
+      break;
+    }
+  }
+  pt.stability = classify(pt.max_real, scale);
+}
+
+struct Grid {
+  const SweepOptions* options;
+  std::vector<std::string> keys;
+  long n_p0{1}, n_p1{1};
+  long total{0};
+
+  // Parameter indices of a flattened index.
+  long param_block(long index) const { return index / options->n_u; }
+  double param_value(std::size_t axis, long block) const {
+    const auto& ax = options->parameters[axis];
+    const long i = axis == 0 ? block / n_p1 : block % n_p1;
+    return grid_value(ax.from, ax.to, ax.n, i);
+  }
+};
+
+// Computes [first, last) of the grid into chunk (vessel rebuilt per parameter block, cached).
+void compute_chunk(const VesselSpec& base, const Vessel& base_vessel, const Grid& grid, long first,
+                   long last, SweepChunk& chunk) {
+  const SweepOptions& o = *grid.options;
+  chunk.first_index = first;
+  chunk.points.resize(static_cast<std::size_t>(last - first));
+  chunk.text.clear();
+  std::optional<Vessel> cached;
+  long cached_block = -1;
+  const std::size_t np = o.parameters.size();
+  std::array<double, 2> values{};
+  for (long idx = first; idx < last; ++idx) {
+    const long block = grid.param_block(idx);
+    if (np > 0 && block != cached_block) {
+      VesselSpec spec = base;
+      for (std::size_t a = 0; a < np; ++a) {
+        values[a] = grid.param_value(a, block);
+        set_parameter(spec, grid.keys[a], values[a]);
+      }
+      try {
+        cached.emplace(std::move(spec));
+      } catch (const InvalidInput& e) {
+        std::string at;
+        for (std::size_t a = 0; a < np; ++a)
+          at += fmt::format("{}{} = {}", a ? ", " : "", grid.keys[a], values[a]);
+        throw InvalidInput(fmt::format("sweep point ({}): {}", at, e.what()));
+      }
+      cached_block = block;
+    }
+    SweepPoint& pt = chunk.points[static_cast<std::size_t>(idx - first)];
+    pt.index = idx;
+    pt.u0 = grid_value(o.u_min, o.u_max, o.n_u, idx % o.n_u);
+    pt.parameter = values;
+    compute_point(np > 0 ? *cached : base_vessel, o.subsystem, pt);
+  }
+}
+
+}  // namespace
+
+SweepSummary run_sweep(const VesselSpec& base, const SweepOptions& options, const SweepSink& sink,
+                       const SweepFormatter& formatter) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (std::string why; !options.is_valid(&why)) throw InvalidInput("sweep options: " + why);
+  SweepSummary summary;
+  Grid grid{&options, {}, 1, 1, 0};
+  for (const auto& ax : options.parameters)
+    grid.keys.push_back(resolve_parameter_key(base, ax.name));
+  if (options.parameters.size() >= 1) grid.n_p0 = options.parameters[0].n;
+  if (options.parameters.size() >= 2) grid.n_p1 = options.parameters[1].n;
+  const long max_points = 4'000'000'000L;
+  if (grid.n_p0 > max_points / grid.n_p1 || grid.n_p0 * grid.n_p1 > max_points / options.n_u)
+    throw InvalidInput(fmt::format("sweep grid too large ({} × {} × {} points)", options.n_u,
+                                   grid.n_p0, grid.n_p1));
+  grid.total = options.n_u * grid.n_p0 * grid.n_p1;
+  summary.parameter_keys = grid.keys;
+  summary.total_points = grid.total;
+  // Shard K of N: the contiguous block [K T / N, (K + 1) T / N) of the flattened index.
+  summary.first_index = options.shard_index * grid.total / options.shard_count;
+  summary.end_index = (options.shard_index + 1) * grid.total / options.shard_count;
+  const Vessel base_vessel(base);
+
+  unsigned threads = options.threads ? options.threads : std::thread::hardware_concurrency();
+  threads = std::max(1u, std::min(threads, 256u));
+  summary.threads = threads;
+  const long span = summary.end_index - summary.first_index;
+  const long n_chunks = (span + options.chunk_points - 1) / options.chunk_points;
+  std::vector<SweepChunk> batch(threads);
+  std::vector<std::exception_ptr> errors(threads);
+  auto work = [&](unsigned slot, long chunk_no) {
+    try {
+      const long first = summary.first_index + chunk_no * options.chunk_points;
+      const long last = std::min(summary.end_index, first + options.chunk_points);
+      compute_chunk(base, base_vessel, grid, first, last, batch[slot]);
+      if (formatter) formatter(batch[slot]);
+    } catch (...) {
+      errors[slot] = std::current_exception();
+    }
+  };
+  for (long c0 = 0; c0 < n_chunks; c0 += threads) {
+    const unsigned in_batch = static_cast<unsigned>(std::min<long>(threads, n_chunks - c0));
+    std::vector<std::thread> pool;
+    pool.reserve(in_batch);
+    for (unsigned s = 1; s < in_batch; ++s) pool.emplace_back(work, s, c0 + s);
+    work(0, c0);  // the caller's thread takes the first chunk
+    for (auto& t : pool) t.join();
+    for (unsigned s = 0; s < in_batch; ++s) {
+      if (errors[s]) std::rethrow_exception(errors[s]);  // first failure in grid order
+      if (sink) sink(batch[s]);
+      summary.points += static_cast<long>(batch[s].points.size());
+      ++summary.chunks;
+    }
+  }
+  summary.status = SolverStatus::kConverged;
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  summary.message = fmt::format("{} points ({} of {} in shard {}/{}) in {:.3f} s on {} threads",
+                                summary.points, span, grid.total, options.shard_index + 1,
+                                options.shard_count, summary.seconds, threads);
+  return summary;
+}
+
+std::vector<SweepPoint> sweep(const VesselSpec& base, const SweepOptions& options) {
+  std::vector<SweepPoint> out;
+  run_sweep(base, options,
+            [&](const SweepChunk& c) { out.insert(out.end(), c.points.begin(), c.points.end()); });
+  return out;
+}
+
+std::string sweep_csv_header(const std::vector<std::string>& parameter_keys, Subsystem subsystem) {
+  std::string h = "u0";
+  for (const auto& k : parameter_keys) h += "," + k;
+  h += ",max_real,stability";
+  for (int i = 1; i <= eigenvalue_count(subsystem); ++i)
+    h += fmt::format(",lambda{0}_re,lambda{0}_im", i);
+  h += '\n';
+  return h;
+}
+
+namespace {
+void put(std::string& out, double v) {
+  if (std::isnan(v)) {
+    out += "nan";
+  } else if (std::isinf(v)) {
+    out += v > 0 ? "inf" : "-inf";
+  } else {
+    fmt::format_to(std::back_inserter(out), "{}", v);
+  }
+}
+}  // namespace
+
+void append_sweep_csv(const SweepChunk& chunk, std::size_t n_parameters, Subsystem subsystem,
+                      std::string& out) {
+  const auto n_eig = static_cast<std::size_t>(eigenvalue_count(subsystem));
+  out.reserve(out.size() + chunk.points.size() * (40 + 24 * (n_parameters + 2 * n_eig)));
+  for (const SweepPoint& p : chunk.points) {
+    put(out, p.u0);
+    for (std::size_t a = 0; a < n_parameters; ++a) {
+      out += ',';
+      put(out, p.parameter[a]);
+    }
+    out += ',';
+    put(out, p.max_real);
+    out += ',';
+    out += to_string(p.stability);
+    for (std::size_t i = 0; i < n_eig; ++i) {
+      out += ',';
+      put(out, p.eigenvalues[i].real());
+      out += ',';
+      put(out, p.eigenvalues[i].imag());
+    }
+    out += '\n';
+  }
+}
+
+}  // namespace shipstab::analysis
