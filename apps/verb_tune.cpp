@@ -1,11 +1,333 @@
-// Placeholder: the 'tune' verb is being built (see the open issue); it fails honestly until then.
+// shipstab tune — tune added-mass parameters with NLopt so that the vessel meets stability targets
+// (critical speed, growth rate of the unstable mode, steady-turn pivot point); writes the tuned
+// vessel file (--out) and prints a summary (text or --json). Thin: parse, analysis::tune, format.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <memory>
+#include <numbers>
+#include <optional>
+
 #include "cli_common.h"
+#include "shipstab/analysis/tune.h"
+#include "shipstab/vessel_io.h"
 
 namespace shipstab::cli {
 
+namespace {
+
+struct TuneArgs {
+  VesselOptions vessel{};
+  OutputOptions output{};
+  std::vector<std::string> free{};
+  std::string target_critical_speed{};
+  std::string target_growth_rate{};
+  std::string target_doubling_time{};
+  std::string at_speed{};
+  std::string target_pivot{};
+  std::string at_u{};
+  std::string at_r{};
+  std::vector<std::string> weights{};
+  std::vector<std::string> bounds{};
+  std::string algorithm{"LN_BOBYQA"};
+  std::string maxeval{};
+  std::string xtol{};
+  std::string history{};
+};
+
+double positive_number(const std::string& text, std::string_view flag) {
+  const double v = parse_number(text, flag);
+  if (!(v > 0.0)) throw UsageError(fmt::format("{} must be > 0, got {}", flag, text));
+  return v;
+}
+
+// "NAME=LO:HI" → (name, lo, hi); LO < HI.
+struct Bound {
+  std::string name;
+  double lo, hi;
+};
+Bound parse_bound(const std::string& text) {
+  const auto eq = text.find('=');
+  const auto colon = text.find(':', eq == std::string::npos ? 0 : eq);
+  if (eq == std::string::npos || eq == 0 || colon == std::string::npos)
+    throw UsageError(fmt::format("--bounds '{}': expected NAME=LO:HI, e.g. a22=0.2:0.5", text));
+  Bound b{text.substr(0, eq), 0.0, 0.0};
+  b.lo = parse_number(text.substr(eq + 1, colon - eq - 1), "--bounds " + text);
+  b.hi = parse_number(text.substr(colon + 1), "--bounds " + text);
+  if (!(b.lo < b.hi))
+    throw UsageError(
+        fmt::format("--bounds '{}': LO {} must be less than HI {} (to fix a "
+                    "parameter, use --set instead of --free)",
+                    text, num(b.lo), num(b.hi)));
+  return b;
+}
+
+std::string text_summary(const analysis::TuneResult& r, const std::string& out, bool written) {
+  std::string s = fmt::format("tune: {} ({}, NLopt {}, {} evaluations, {} model evaluations)\n",
+                              to_string(r.status), r.algorithm, r.nlopt_result, r.evaluations,
+                              r.model_evaluations);
+  for (const auto& p : r.parameters)
+    s += fmt::format("parameter {} = {} (initial {}, bounds [{}, {}]{})\n", p.key, num(p.value),
+                     num(p.initial), num(p.lower), num(p.upper),
+                     p.fixed ? ", fixed" : (p.at_bound ? ", at bound" : ""));
+  for (const auto& t : r.targets) {
+    s += fmt::format("target {}: achieved {}, target {}, residual {}, weight {}{}\n", t.name,
+                     num(t.achieved), num(t.target), num(t.residual), num(t.weight),
+                     t.met ? "" : " (missed)");
+    if (t.name == "growth_rate" && t.achieved > 0.0)
+      s += fmt::format("  time to double ln2/sigma = {} s\n", num(std::numbers::ln2 / t.achieved));
+  }
+  s += fmt::format("objective {}\n", num(r.objective));
+  if (!r.message.empty()) s += r.message + "\n";
+  if (written) s += fmt::format("wrote {}\n", out);
+  return s;
+}
+
+std::string json_summary(const analysis::TuneResult& r, const std::string& out, bool written) {
+  std::string s = "{";
+  s += fmt::format("\"status\":{},\"usable\":{},\"algorithm\":{},\"nlopt_result\":{},",
+                   json_str(to_string(r.status)), r.usable() ? "true" : "false",
+                   json_str(r.algorithm), json_str(r.nlopt_result));
+  s += fmt::format(
+      "\"evaluations\":{},\"model_evaluations\":{},\"infeasible_evaluations\":{},\"objective\":{},",
+      r.evaluations, r.model_evaluations, r.infeasible_evaluations, json_num(r.objective));
+  s += "\"parameters\":[";
+  for (std::size_t i = 0; i < r.parameters.size(); ++i) {
+    const auto& p = r.parameters[i];
+    s += fmt::format(
+        "{}{{\"key\":{},\"value\":{},\"initial\":{},\"lower\":{},\"upper\":{},\"at_bound\":{},"
+        "\"fixed\":{}}}",
+        i ? "," : "", json_str(p.key), json_num(p.value), json_num(p.initial), json_num(p.lower),
+        json_num(p.upper), p.at_bound ? "true" : "false", p.fixed ? "true" : "false");
+  }
+  s += "],\"targets\":[";
+  for (std::size_t i = 0; i < r.targets.size(); ++i) {
+    const auto& t = r.targets[i];
+    s += fmt::format(
+        "{}{{\"name\":{},\"target\":{},\"achieved\":{},\"residual\":{},\"weight\":{},\"met\":{},"
+        "\"note\":{}}}",
+        i ? "," : "", json_str(t.name), json_num(t.target), json_num(t.achieved),
+        json_num(t.residual), json_num(t.weight), t.met ? "true" : "false", json_str(t.note));
+  }
+  s += fmt::format("],\"message\":{},\"vessel_file\":{}}}\n", json_str(r.message),
+                   written ? json_str(out) : "null");
+  return s;
+}
+
+std::string history_csv(const analysis::TuneResult& r) {
+  std::string s = "evaluation,objective,feasible";
+  for (const auto& p : r.parameters) {
+    s += ',';
+    s += p.key;
+  }
+  s += "\n";
+  for (const auto& h : r.history) {
+    s += fmt::format("{},{},{}", h.evaluation, num(h.objective), h.feasible ? 1 : 0);
+    for (const double v : h.values) {
+      s += ',';
+      s += num(v);
+    }
+    s += "\n";
+  }
+  return s;
+}
+
+void run(const TuneArgs& a) {
+  using namespace analysis;
+  // Flags first (exit 2), before any work.
+  if (a.output.out.empty())
+    throw UsageError("--out FILE is required: the tuned vessel file (TOML) to write");
+  check_output_path(a.output.out, "--out");
+  if (!a.history.empty()) check_output_path(a.history, "--history");
+  if (a.free.empty())
+    throw UsageError("--free: give at least one added-mass parameter (a11, a22, a33, ...)");
+
+  TuneTargets targets;
+  TuneOptions options;
+  if (!a.target_critical_speed.empty()) {
+    const double u = positive_number(a.target_critical_speed, "--target-critical-speed");
+    const auto& cs = options.critical_speed;
+    if (!(u > cs.u_min && u < cs.u_max))
+      throw UsageError(
+          fmt::format("--target-critical-speed {} must be inside the search range "
+                      "({}, {}) m/s",
+                      a.target_critical_speed, num(cs.u_min), num(cs.u_max)));
+    targets.critical_speed = CriticalSpeedTarget{u};
+  }
+  if (!a.target_growth_rate.empty() && !a.target_doubling_time.empty())
+    throw UsageError("--target-growth-rate and --target-doubling-time exclude each other");
+  if (!a.target_growth_rate.empty() || !a.target_doubling_time.empty()) {
+    const double sigma =
+        !a.target_growth_rate.empty()
+            ? positive_number(a.target_growth_rate, "--target-growth-rate")
+            : std::numbers::ln2 / positive_number(a.target_doubling_time, "--target-doubling-time");
+    if (a.at_speed.empty())
+      throw UsageError("--at-speed U is required with --target-growth-rate/--target-doubling-time");
+    targets.growth_rate = GrowthRateTarget{sigma, positive_number(a.at_speed, "--at-speed")};
+  } else if (!a.at_speed.empty()) {
+    throw UsageError("--at-speed needs --target-growth-rate or --target-doubling-time");
+  }
+  if (!a.target_pivot.empty()) {
+    const double x = parse_number(a.target_pivot, "--target-pivot");
+    if (x == 0.0) throw UsageError("--target-pivot must be non-zero [m]");
+    if (a.at_u.empty() || a.at_r.empty())
+      throw UsageError("--at-u U and --at-r R are required with --target-pivot");
+    const double r = parse_number(a.at_r, "--at-r");
+    if (r == 0.0) throw UsageError("--at-r must be non-zero [rad/s] (the pivot point is -v/r)");
+    targets.pivot = PivotTarget{x, positive_number(a.at_u, "--at-u"), r};
+  } else if (!a.at_u.empty() || !a.at_r.empty()) {
+    throw UsageError("--at-u/--at-r need --target-pivot");
+  }
+  if (targets.empty())
+    throw UsageError(
+        "give at least one target: --target-critical-speed, --target-growth-rate (or "
+        "--target-doubling-time) with --at-speed, or --target-pivot with --at-u and --at-r");
+
+  for (const auto& w : a.weights) {
+    const auto eq = w.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw UsageError(
+          fmt::format("--weight '{}': expected NAME=W, NAME one of critical_speed, "
+                      "growth_rate, pivot",
+                      w));
+    const std::string name = w.substr(0, eq);
+    const double value = parse_number(w.substr(eq + 1), "--weight " + w);
+    if (value < 0.0) throw UsageError(fmt::format("--weight '{}': W must be >= 0", w));
+    if ((name == "critical_speed" || name == "critical-speed") && targets.critical_speed)
+      targets.critical_speed->weight = value;
+    else if ((name == "growth_rate" || name == "growth-rate") && targets.growth_rate)
+      targets.growth_rate->weight = value;
+    else if (name == "pivot" && targets.pivot)
+      targets.pivot->weight = value;
+    else
+      throw UsageError(
+          fmt::format("--weight '{}': '{}' is not one of the targets given "
+                      "(critical_speed, growth_rate, pivot)",
+                      w, name));
+  }
+
+  const auto algorithm = parse_tune_algorithm(a.algorithm);
+  if (!algorithm)
+    throw UsageError(
+        fmt::format("--algorithm '{}' is not one of: {}", a.algorithm, tune_algorithm_names()));
+  options.algorithm = *algorithm;
+  if (!a.maxeval.empty()) {
+    const double n = parse_number(a.maxeval, "--maxeval");
+    if (n < 1.0 || n > 1e7 || n != std::floor(n))
+      throw UsageError(fmt::format("--maxeval must be an integer in [1, 1e7], got {}", a.maxeval));
+    options.max_evaluations = static_cast<int>(n);
+  }
+  if (!a.xtol.empty()) options.x_tol_rel = positive_number(a.xtol, "--xtol");
+
+  const VesselSpec spec = resolve_spec(a.vessel);  // file/--set errors: exit 1
+  std::vector<FreeParameter> free;
+  for (const auto& name : a.free) {
+    std::string key;
+    try {
+      key = resolve_added_mass_key(spec, name);
+    } catch (const InvalidInput& e) {
+      throw UsageError(fmt::format("--free '{}': {}", name, e.what()));
+    }
+    for (const auto& f : free)
+      if (resolve_added_mass_key(spec, f.name) == key)
+        throw UsageError(fmt::format("--free '{}': parameter {} given twice", name, key));
+    free.push_back(FreeParameter{name});
+  }
+  for (const auto& text : a.bounds) {
+    const Bound b = parse_bound(text);
+    std::string key;
+    try {
+      key = resolve_added_mass_key(spec, b.name);
+    } catch (const InvalidInput& e) {
+      throw UsageError(fmt::format("--bounds '{}': {}", text, e.what()));
+    }
+    bool found = false;
+    for (auto& f : free) {
+      if (resolve_added_mass_key(spec, f.name) != key) continue;
+      f.lower = b.lo;
+      f.upper = b.hi;
+      found = true;
+    }
+    if (!found)
+      throw UsageError(fmt::format("--bounds '{}': '{}' is not a --free parameter", text, b.name));
+  }
+
+  TuneResult result = tune(spec, free, targets, options);
+
+  const bool write = result.usable();
+  if (write) {
+    VesselSpec tuned = result.spec;
+    std::string what;
+    for (const auto& t : result.targets)
+      what += fmt::format("{}{} = {}", what.empty() ? "" : ", ", t.name, num(t.target));
+    tuned.source +=
+        fmt::format("; added mass tuned by 'shipstab tune' ({}) for {}", result.algorithm, what);
+    save_vessel(tuned, a.output.out);
+  }
+  if (!a.history.empty()) write_file_atomically(a.history, history_csv(result));
+  OutputOptions stdout_only;
+  write_output(stdout_only, a.output.json ? json_summary(result, a.output.out, write)
+                                          : text_summary(result, a.output.out, write));
+  switch (result.status) {
+    case TuneStatus::kTargetsMet:
+      return;
+    case TuneStatus::kNotReachable:
+    case TuneStatus::kInvalid:
+      throw InvalidInput(fmt::format("tune: {}: {}", to_string(result.status), result.message));
+    default:
+      throw NumericalFailure(fmt::format("tune: {}: {}", to_string(result.status), result.message));
+  }
+}
+
+}  // namespace
+
 void register_tune(CLI::App& app) {
-  auto* verb = app.add_subcommand("tune", "(not yet available)");
-  verb->callback([] { throw NumericalFailure("verb 'tune' is not implemented yet"); });
+  auto args = std::make_shared<TuneArgs>();
+  auto* verb = app.add_subcommand(
+      "tune",
+      "Tune added-mass parameters (NLopt) to meet a critical speed, a growth rate and/or a pivot "
+      "point; writes the tuned vessel file (--out) and prints a summary. The tuned file is only "
+      "written when every target is met; a missed target exits 1 and prints the closest point.");
+  add_vessel_options(*verb, args->vessel);
+  verb->add_option("--out", args->output.out, "Tuned vessel file to write (TOML), required");
+  verb->add_flag("--json", args->output.json, "Print the summary as JSON");
+  verb->add_option("--free", args->free,
+                   "Free parameter (repeatable): a11, a22, a33 (ratios on the idealized ship, "
+                   "absolute on a general vessel), a12, a13, a23 (general vessel), or a full "
+                   "added_mass.* key")
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  verb->add_option("--target-critical-speed", args->target_critical_speed,
+                   "Target critical speed u_crit [m/s], in (0.01, 20)");
+  verb->add_option("--target-growth-rate", args->target_growth_rate,
+                   "Target growth rate sigma (largest real eigenvalue, sway-yaw) [1/s] > 0, at "
+                   "--at-speed");
+  verb->add_option("--target-doubling-time", args->target_doubling_time,
+                   "Target time to double ln2/sigma [s] > 0, at --at-speed");
+  verb->add_option("--at-speed", args->at_speed, "Surge speed of the growth-rate target [m/s] > 0");
+  verb->add_option("--target-pivot", args->target_pivot,
+                   "Target steady-turn pivot point x_p = -v/r [m], at --at-u, --at-r");
+  verb->add_option("--at-u", args->at_u, "Surge speed of the pivot-point turn [m/s] > 0");
+  verb->add_option("--at-r", args->at_r, "Yaw rate of the pivot-point turn [rad/s] != 0");
+  verb->add_option("--weight", args->weights,
+                   "Target weight NAME=W (repeatable), NAME critical_speed|growth_rate|pivot, "
+                   "W >= 0, default 1; the objective is sum W ((achieved - target)/target)^2")
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  verb->add_option("--bounds", args->bounds,
+                   "Bounds NAME=LO:HI of a free parameter (repeatable), LO < HI, in the key's "
+                   "unit; default [0, 2] for ratios, [0, 2 m] or [0, 2 I_z] absolute")
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  verb->add_option("--algorithm", args->algorithm,
+                   "NLopt algorithm: " + analysis::tune_algorithm_names() +
+                       " (default LN_BOBYQA; LD_* use analytic eq. (24) or central-difference "
+                       "gradients)");
+  verb->add_option("--maxeval", args->maxeval,
+                   "NLopt evaluation budget, integer >= 1 (default 3000)");
+  verb->add_option("--xtol", args->xtol,
+                   "NLopt relative x tolerance on the normalised parameters, > 0 (default 1e-13)");
+  verb->add_option(
+      "--history", args->history,
+      "Write the objective per evaluation as CSV (evaluation,objective,feasible,keys)");
+  verb->callback([args] { run(*args); });
 }
 
 }  // namespace shipstab::cli
