@@ -450,7 +450,7 @@ ReportResult write_report(const VesselSpec& spec, const ReportOptions& options) 
                     b.points.size(), folds.empty() ? "none (F_r(r) monotone)" : folds);
     J["steady_turns"].push_back(jb);
     // Pivot point at small r: eq. (27) is its r → 0 limit.
-    const double r_small = 1e-4;
+    const double r_small = 1e-6;
     const auto st = an::steady_turn(vessel, Current{}, b.u, r_small);
     const double xp =
         st.usable() && st.equilibrium.pivot_point ? *st.equilibrium.pivot_point : kNaN;
@@ -463,7 +463,7 @@ ReportResult write_report(const VesselSpec& spec, const ReportOptions& options) 
         fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>", cell(b.u),
                     cell(b.linear_pivot), cell(r_small), cell(xp), rel_diff(b.linear_pivot, xp));
     check(fmt::format("pivot point x_p at u = {:.3g} m/s, small r", b.u), "eq. (27)",
-          b.linear_pivot, xp, "m", "steady turn at r = 1e-4 rad/s");
+          b.linear_pivot, xp, "m", "steady turn at r = 1e-6 rad/s (eq. 27 is the r → 0 limit)");
   }
   figures.push_back(turn_branches_figure(turns.branches, u_ref));
   figures.push_back(pivot_figure(turns.branches));

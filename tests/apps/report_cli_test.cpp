@@ -1,0 +1,303 @@
+// `shipstab report` end to end: runs the binary (SHIPSTAB_CLI) into temporary folders and checks
+// the files, the numbers against the analysis API recomputed here, the error paths, and the
+// page in headless Chromium.
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <set>
+
+#include "plots/image_check.h"
+#include "shipstab/analysis/pivot.h"
+#include "shipstab/analysis/stability.h"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using shipstab::test::png_info;
+using shipstab::test::read_all;
+using shipstab::test::svg_ok;
+namespace an = shipstab::analysis;
+
+namespace {
+
+struct CliRun {
+  int code{-1};
+  std::string out, err;
+};
+
+// Runs `env_prefix SHIPSTAB_CLI args`, capturing stdout and stderr in files.
+CliRun run_cli(const std::string& args, const std::string& env_prefix = "") {
+  const fs::path tmp = fs::temp_directory_path() / fmt::format("shipstab_rep_io_{}", ::getpid());
+  fs::create_directories(tmp);
+  const std::string cmd = fmt::format("{} {} {} >{} 2>{}", env_prefix, SHIPSTAB_CLI, args,
+                                      (tmp / "out").string(), (tmp / "err").string());
+  const int st = std::system(cmd.c_str());
+  CliRun r;
+  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  r.out = read_all(tmp / "out");
+  r.err = read_all(tmp / "err");
+  fs::remove_all(tmp);
+  return r;
+}
+
+fs::path fresh(const std::string& name) {
+  const fs::path d =
+      fs::temp_directory_path() / fmt::format("shipstab_report_{}_{}", name, ::getpid());
+  fs::remove_all(d);
+  return d;
+}
+
+std::vector<std::string> img_sources(const std::string& html) {
+  std::vector<std::string> out;
+  const std::regex re("<img src=\"([^\"]+)\"");
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), re); it != std::sregex_iterator();
+       ++it)
+    out.push_back((*it)[1]);
+  return out;
+}
+
+std::size_t lines(const std::string& s) {
+  return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n'));
+}
+
+}  // namespace
+
+class ReportCli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(fresh("default"));
+    run_ = new CliRun(run_cli("report --out-dir " + dir_->string()));
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(*dir_);
+    delete dir_;
+    delete run_;
+  }
+  static fs::path* dir_;
+  static CliRun* run_;
+};
+fs::path* ReportCli::dir_ = nullptr;
+CliRun* ReportCli::run_ = nullptr;
+
+TEST_F(ReportCli, PrintsPagePathAndProgress) {
+  ASSERT_EQ(run_->code, 0) << run_->err;
+  EXPECT_EQ(run_->out, (*dir_ / "index.html").string() + "\n");
+  EXPECT_NE(run_->err.find("shipstab report: critical speed"), std::string::npos);
+  EXPECT_NE(run_->err.find("rendered"), std::string::npos);
+}
+
+TEST_F(ReportCli, EveryFigureIsAValidPngAndSvg) {
+  ASSERT_EQ(run_->code, 0) << run_->err;
+  const json j = json::parse(read_all(*dir_ / "report.json"));
+  const std::set<std::string> expected = {
+      "eigenvalue_locus",       "max_real_eigenvalue", "stability_map",
+      "turn_branches",          "pivot_point",         "simulation_trajectory",
+      "simulation_time_series", "tune_history",        "tune_threshold"};
+  std::set<std::string> names;
+  for (const auto& f : j["figures"]) {
+    const std::string name = f["name"];
+    names.insert(name);
+    EXPECT_EQ(f["status"], "rendered") << name << ": " << f["message"];
+    const auto png = png_info(*dir_ / (name + ".png"));
+    EXPECT_TRUE(png.signature_ok) << name;
+    EXPECT_GT(png.width, 100u) << name;
+    EXPECT_GT(png.height, 100u) << name;
+    EXPECT_GT(png.bytes, 5000u) << name;
+    EXPECT_TRUE(svg_ok(*dir_ / (name + ".svg"))) << name;
+    EXPECT_GT(fs::file_size(*dir_ / (name + ".dat")), 100u) << name;
+    EXPECT_NE(read_all(*dir_ / (name + ".gp")).find(name + ".dat"), std::string::npos);
+  }
+  EXPECT_EQ(names, expected);
+  // No temporary files are left behind.
+  for (const auto& e : fs::directory_iterator(*dir_))
+    EXPECT_NE(e.path().filename().string().front(), '.') << e.path();
+  // The page refers to every figure and every <img src> exists.
+  const std::string html = read_all(*dir_ / "index.html");
+  const auto srcs = img_sources(html);
+  EXPECT_EQ(srcs.size(), expected.size());
+  for (const auto& s : srcs) EXPECT_TRUE(fs::exists(*dir_ / s)) << s;
+  for (const auto& n : expected) {
+    EXPECT_NE(html.find("href=\"" + n + ".svg\""), std::string::npos) << n;
+    EXPECT_NE(html.find("href=\"" + n + ".gp\""), std::string::npos) << n;
+  }
+}
+
+TEST_F(ReportCli, NumbersEqualTheAnalysisApi) {
+  ASSERT_EQ(run_->code, 0) << run_->err;
+  const json j = json::parse(read_all(*dir_ / "report.json"));
+  const shipstab::Vessel v;  // the default vessel of the report
+  // Critical speed: eq. (24) closed form and the TOMS 748 root, recomputed here.
+  const auto crit = an::critical_speed(v);
+  ASSERT_TRUE(crit.usable());
+  EXPECT_DOUBLE_EQ(j["critical_speed"]["numeric"].get<double>(), *crit.u_crit);
+  EXPECT_DOUBLE_EQ(j["critical_speed"]["closed_form"].get<double>(),
+                   *an::critical_speed_closed_form(v));
+  // And the note's 4.56 to its two decimals.
+  EXPECT_NEAR(j["critical_speed"]["closed_form"].get<double>(), 4.56, 0.005);
+  // Eigenvalues at 2, 4, u_crit, 6 m/s: eq. (22) and the numerical ones.
+  ASSERT_EQ(j["eigenvalues"].size(), 4u);
+  for (const auto& e : j["eigenvalues"]) {
+    const double u0 = e["u0"];
+    const auto cf = an::sway_yaw_eigenvalues_closed_form(v, u0);
+    ASSERT_TRUE(cf);
+    EXPECT_DOUBLE_EQ(e["closed_form"][0].get<double>(), (*cf)[0]);
+    EXPECT_DOUBLE_EQ(e["closed_form"][1].get<double>(), (*cf)[1]);
+    EXPECT_DOUBLE_EQ(e["max_real"].get<double>(), an::max_real_eigenvalue(v, u0));
+    // Eq. (22) gives real eigenvalues; the numerical ones agree to 1e-9 of the spectrum's size
+    // (at u_crit λ1 is 0 up to round-off, so a relative test per eigenvalue is meaningless).
+    const double scale = std::abs((*cf)[0]) + std::abs((*cf)[1]);
+    for (int k = 0; k < 2; ++k) {
+      EXPECT_NEAR(e["numeric"][k]["re"].get<double>(), (*cf)[k], 1e-9 * scale);
+      EXPECT_EQ(e["numeric"][k]["im"].get<double>(), 0.0);
+    }
+  }
+  EXPECT_DOUBLE_EQ(j["eigenvalues"][2]["u0"].get<double>(), *crit.u_crit);
+  // Pivot point: eq. (27) m11 u/d22 from pivot.h, and the steady-turn value close to it.
+  ASSERT_FALSE(j["pivot"].empty());
+  for (const auto& p : j["pivot"]) {
+    const double u = p["u"];
+    EXPECT_DOUBLE_EQ(p["eq27"].get<double>(), an::pivot_point_linear(v, u));
+    // The sway row of a steady turn: (d22 + d22q|v|) v + m11 u r ≈ 0 (+ small Coriolis terms), so
+    // x_p = −v/r ≈ x_p27 / (1 + d22q |v| / d22) with |v| = x_p |r|: the relative deviation from
+    // eq. (27) is about d22q x_p |r| / d22 (first order in r because of |v|). Allow twice that.
+    const double r = p["r"], x27 = p["eq27"];
+    const double d22 = v.linear_damping()(1, 1), d22q = v.quadratic_damping()(1);
+    const double expected_rel = d22q * x27 * std::abs(r) / d22;
+    EXPECT_NEAR(p["steady_turn"].get<double>(), x27, 2 * expected_rel * x27 + 1e-9 * x27);
+    EXPECT_LT(p["steady_turn"].get<double>(), x27);  // moves towards the CG, §4.2
+  }
+  // m = L B D ρ = 100 · 10 · 5 · 1000 = 5e6 kg, as the note's §3.1.
+  bool mass_seen = false;
+  for (const auto& c : j["note_checks"])
+    if (c["quantity"] == "rigid-body mass m") {
+      mass_seen = true;
+      EXPECT_EQ(c["note"].get<double>(), 5e6);
+      EXPECT_EQ(c["computed"].get<double>(), v.mass());
+    }
+  EXPECT_TRUE(mass_seen);
+  // Folds exist above u_crit only: the straight line is unstable there.
+  for (const auto& b : j["steady_turns"]) {
+    const double u = b["u"];
+    EXPECT_EQ(b["folds"].size(), u > *crit.u_crit ? 2u : 0u) << "u = " << u;
+    EXPECT_EQ(b["straight_max_real"].get<double>() > 0, u > *crit.u_crit);
+  }
+  // Tuning: a22 tuned so that u_crit = 3 m/s; check by eq. (24) on the tuned ratio.
+  EXPECT_EQ(j["tuning"]["status"], "targets met");
+  EXPECT_NEAR(j["tuning"]["tuned_u_crit"].get<double>(), 3.0, 1e-6);
+  shipstab::VesselSpec tuned = shipstab::samples::idealized_ship();
+  shipstab::set_parameter(tuned, j["tuning"]["parameters"][0]["key"].get<std::string>(),
+                          j["tuning"]["parameters"][0]["value"].get<double>());
+  EXPECT_NEAR(*an::critical_speed_closed_form(shipstab::Vessel(tuned)), 3.0, 1e-6);
+  // The page shows the same numbers (6 significant digits).
+  const std::string html = read_all(*dir_ / "index.html");
+  EXPECT_NE(html.find(fmt::format("{:.6g}", *crit.u_crit)), std::string::npos);
+  EXPECT_NE(html.find("shipstab 0.1.0"), std::string::npos);
+  EXPECT_NE(html.find("Command: <code>shipstab report --out-dir"), std::string::npos);
+  // Simulation: starts at the numerical u_crit.
+  EXPECT_DOUBLE_EQ(j["simulation"]["initial_u"].get<double>(), *crit.u_crit);
+  EXPECT_EQ(j["simulation"]["status"], "success");
+  // CSV tables have headers.
+  EXPECT_EQ(read_all(*dir_ / "simulation.csv").rfind("t,x,y,psi,u,v,r", 0), 0u);
+  EXPECT_EQ(lines(read_all(*dir_ / "simulation.csv")), 1u + 1801u);
+}
+
+TEST_F(ReportCli, PageLoadsAllImagesInChromium) {
+  ASSERT_EQ(run_->code, 0) << run_->err;
+  if (!fs::exists("/usr/bin/chromium"))
+    GTEST_SKIP() << "chromium not installed (/usr/bin/chromium)";
+  const fs::path profile = fresh("chromium_profile");
+  fs::create_directories(profile);
+  const std::string flags = fmt::format(
+      "--headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
+      "--disable-background-networking --disable-component-update --disable-sync "
+      "--user-data-dir={} --window-size=1280,4000",
+      profile.string());
+  const std::string url = "file://" + fs::absolute(*dir_ / "index.html").string();
+  const fs::path dom = *dir_ / "dom.txt", shot = *dir_ / "screenshot.png";
+  const std::string cmd1 = fmt::format(
+      "timeout 60 /usr/bin/chromium {} --dump-dom --virtual-time-budget=5000 '{}' >{} 2>/dev/null",
+      flags, url, dom.string());
+  ASSERT_EQ(std::system(cmd1.c_str()), 0);
+  const std::string d = read_all(dom);
+  EXPECT_NE(d.find("data-images=\"all-loaded\""), std::string::npos)
+      << d.substr(0, std::min<std::size_t>(d.size(), 400));
+  EXPECT_NE(d.find("data-image-count=\"9\""), std::string::npos);
+  const std::string cmd2 = fmt::format(
+      "timeout 60 /usr/bin/chromium {} --screenshot={} '{}' "
+      ">/dev/null 2>&1",
+      flags, shot.string(), url);
+  ASSERT_EQ(std::system(cmd2.c_str()), 0);
+  const auto png = png_info(shot);
+  EXPECT_TRUE(png.signature_ok);
+  EXPECT_EQ(png.width, 1280u);
+  fs::remove_all(profile);
+}
+
+TEST(ReportCliModes, NoPlotsWritesTablesAndDataButNoPng) {
+  const fs::path dir = fresh("noplots");
+  const CliRun r = run_cli("report --no-plots --out-dir " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir / "index.html"));
+  EXPECT_TRUE(fs::exists(dir / "report.json"));
+  EXPECT_TRUE(fs::exists(dir / "steady_turns.csv"));
+  int dat = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    EXPECT_NE(e.path().extension(), ".png") << e.path();
+    EXPECT_NE(e.path().extension(), ".svg") << e.path();
+    dat += e.path().extension() == ".dat";
+  }
+  EXPECT_EQ(dat, 9);
+  const std::string html = read_all(dir / "index.html");
+  EXPECT_TRUE(img_sources(html).empty());
+  EXPECT_NE(html.find("Plots disabled (--no-plots)"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST(ReportCliModes, MissingGnuplotIsReportedAndPageWritten) {
+  const fs::path dir = fresh("nognuplot");
+  // PATH without gnuplot (the binary is called by its absolute path).
+  const CliRun r = run_cli("report --out-dir " + dir.string(), "env PATH=/nonexistent");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("gnuplot not found on PATH"), std::string::npos) << r.err;
+  const std::string html = read_all(dir / "index.html");
+  EXPECT_NE(html.find("gnuplot was not found on PATH"), std::string::npos);
+  EXPECT_TRUE(img_sources(html).empty());
+  EXPECT_FALSE(fs::exists(dir / "stability_map.png"));
+  EXPECT_TRUE(fs::exists(dir / "stability_map.gp"));
+  const json j = json::parse(read_all(dir / "report.json"));
+  EXPECT_EQ(j["gnuplot"]["found"], false);
+  fs::remove_all(dir);
+}
+
+TEST(ReportCliModes, UnusableOutDirExitsWithOneLineNamingTheFlag) {
+  const fs::path base = fresh("badout");
+  fs::create_directories(base);
+  std::ofstream(base / "file") << "x";
+  for (const std::string& bad : {(base / "file").string(), (base / "file" / "sub").string(),
+                                std::string("/proc/shipstab_report_test")}) {
+    const CliRun r = run_cli("report --no-plots --out-dir " + bad);
+    EXPECT_TRUE(r.code == 1 || r.code == 2) << bad << ": " << r.code;
+    EXPECT_EQ(lines(r.err), 1u) << r.err;
+    EXPECT_NE(r.err.find("--out-dir"), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty());
+  }
+  fs::remove_all(base);
+}
+
+TEST(ReportCliModes, BadFlagsAreUsageErrors) {
+  EXPECT_EQ(run_cli("report --tune-target -1 --out-dir /tmp").code, 2);
+  EXPECT_EQ(run_cli("report --bogus").code, 2);
+  const CliRun r = run_cli("report --set nosuchkey=1 --out-dir " + fresh("badset").string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("nosuchkey"), std::string::npos) << r.err;
+  const CliRun h = run_cli("report --help");
+  EXPECT_EQ(h.code, 0);
+  EXPECT_NE(h.out.find("--no-plots"), std::string::npos);
+}
