@@ -1,11 +1,55 @@
-// Placeholder: the 'pivot' verb is being built (see the open issue); it fails honestly until then.
+// `shipstab pivot`: the pivot point x_p = −v/r (eq. 26) of steady turns at surge speed u against
+// the linear estimate m11 u / d22 of eq. (27).
+#include <fmt/format.h>
+
+#include <memory>
+#include <optional>
+
 #include "cli_common.h"
+#include "shipstab/analysis/pivot.h"
 
 namespace shipstab::cli {
+namespace {
+
+struct PivotArgs {
+  VesselOptions vessel{};
+  OutputOptions output{};
+  std::optional<double> u{};
+  double r_max{0.05};
+  long n{50};
+};
+
+void run(const PivotArgs& a) {
+  if (!a.u) throw UsageError("--u is required");
+  check_positive(a.r_max, "--r-max");
+  check_count(a.n, "--n", 1, 1'000'000);
+  check_output_path(a.output.out);
+  const Vessel vessel(resolve_spec(a.vessel));
+  const auto family =
+      analysis::pivot_along_turns(vessel, Current{}, *a.u, a.r_max, static_cast<int>(a.n));
+  if (!family.usable()) throw NumericalFailure("pivot: " + family.message);
+  std::string out = "r,v,x_p,x_pr,x_p_linear\n";
+  for (const auto& p : family.points)
+    out += fmt::format("{},{},{},{},{}\n", num(p.r), num(p.v), num(p.x_p), num(p.x_pr),
+                       num(p.x_p_linear));
+  write_output(a.output, out);
+}
+
+}  // namespace
 
 void register_pivot(CLI::App& app) {
-  auto* verb = app.add_subcommand("pivot", "(not yet available)");
-  verb->callback([] { throw NumericalFailure("verb 'pivot' is not implemented yet"); });
+  auto args = std::make_shared<PivotArgs>();
+  auto* verb = app.add_subcommand(
+      "pivot",
+      "Pivot point of steady turns (no current) at surge speed u for r = r_max k/n, k = 1..n. "
+      "CSV columns: r [rad/s], v [m/s], x_p [m] (eq. 26), x_pr [m] (eq. 28), x_p_linear [m] "
+      "(eq. 27)");
+  add_vessel_options(*verb, args->vessel);
+  add_output_options(*verb, args->output, false);
+  verb->add_option("--u", args->u, "Surge speed u [m/s] (required)");
+  verb->add_option("--r-max", args->r_max, "Largest yaw rate [rad/s], > 0, default 0.05");
+  verb->add_option("--n", args->n, "Number of yaw rates, 1..1000000, default 50");
+  verb->callback([args] { run(*args); });
 }
 
 }  // namespace shipstab::cli
