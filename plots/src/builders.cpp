@@ -29,8 +29,8 @@ Figure eigenvalue_locus_figure(const EigenSweep& sweep,
   Figure f;
   f.name = "eigenvalue_locus";
   f.title = fmt::format("Eigenvalue locus of the {} linearization as u0 varies from {} to {} m/s",
-                        sweep.subsystem, sweep.u0.empty() ? 0.0 : sweep.u0.front(),
-                        sweep.u0.empty() ? 0.0 : sweep.u0.back());
+                        sweep.subsystem, g(sweep.u0.empty() ? 0.0 : sweep.u0.front()),
+                        g(sweep.u0.empty() ? 0.0 : sweep.u0.back()));
   f.caption =
       "Each eigenvalue of the linearization about straight motion at surge speed u0, traced as "
       "u0 increases (points every grid speed). A root crossing into Re λ > 0 means directional "
