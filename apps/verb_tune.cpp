@@ -273,7 +273,7 @@ void run(const TuneArgs& a) {
       return;
     case TuneStatus::kNotReachable:
     case TuneStatus::kInvalid:
-      throw InvalidInput(fmt::format("tune: {}: {}", to_string(result.status), result.message));
+      throw InvalidInput("tune: " + result.message);
     default:
       throw NumericalFailure(fmt::format("tune: {}: {}", to_string(result.status), result.message));
   }

@@ -285,6 +285,12 @@ TEST(Tune, PivotPointTarget) {
   const double a11 = param(r, "added_mass.a11_ratio").value * s.m;
   EXPECT_LT(x_t, (s.m + a11) * u / s.d22);
   EXPECT_GT(a11, 0.2 * s.m);
+  // Exact: in the steady turn (no current) the sway equation of (9) with v̇ = ṙ = 0 reads
+  //   (m + a11) u r + d22 v + d22q |v| v = 0,  with v = −x_p r (x_p, r > 0)
+  //   ⇒ m + a11 = (d22 x_p + d22q x_p² r)/u,  d22q = ½ L D C_dy 10³ = 2.5e5 (eq. 10).
+  const double d22q = 0.5 * 100.0 * 5.0 * 1.0 * 1e3;
+  const double a11_exact = (s.d22 * x_t + d22q * x_t * x_t * r_yaw) / u - s.m;
+  EXPECT_NEAR(a11, a11_exact, 1e-8 * a11_exact);
   // With a11 ≤ 0.05 m the pivot point cannot reach 60 m: not reachable, closest at the bound.
   const TuneResult capped = tune(samples::idealized_ship(), {{"a11", 0.0, 0.05}}, targets);
   EXPECT_EQ(capped.status, TuneStatus::kNotReachable);
