@@ -336,6 +336,7 @@ struct Context {
   int evaluations{0};
   int model_evaluations{0};
   int infeasible{0};
+  std::string last_infeasible{};
   std::vector<TuneHistoryEntry> history{};
   std::vector<double> best_values{};
   double best_f{std::numeric_limits<double>::infinity()};
@@ -402,7 +403,10 @@ double objective(unsigned n, const double* z, double* grad, void* data) {
     ++c.model_evaluations;
     entry.objective = e.f;
     entry.feasible = e.feasible;
-    if (!e.feasible) ++c.infeasible;
+    if (!e.feasible) {
+      ++c.infeasible;
+      c.last_infeasible = e.infeasible_reason;
+    }
     if (!std::isfinite(e.f))
       throw NumericalFailure(fmt::format("objective is {} at {}", e.f, describe(p, values)));
     if (grad) gradient(c, z, e, grad);
@@ -672,6 +676,10 @@ TuneResult tune(const VesselSpec& spec, const std::vector<FreeParameter>& free,
         bounds += fmt::format("{}{} at its {} bound {}", bounds.empty() ? "" : ", ", prm.key,
                               prm.value <= prm.lower ? "lower" : "upper", prm.value);
     if (!bounds.empty()) out += " with " + bounds;
+    if (bounds.empty() && c.infeasible > 0)
+      out +=
+          fmt::format(" at the edge of the physical region ({} of {} evaluations infeasible: {})",
+                      c.infeasible, c.evaluations, c.last_infeasible);
     return out;
   };
 
@@ -700,7 +708,7 @@ TuneResult tune(const VesselSpec& spec, const std::vector<FreeParameter>& free,
         break;
       default:
         result.status = TuneStatus::kNotReachable;
-        result.message = "target not reachable within the bounds: " + missed();
+        result.message = "target not reachable within the bounds: " + missed();  // closest point
     }
   }
   if (result.status == TuneStatus::kTargetsMet && code == NLOPT_ROUNDOFF_LIMITED)

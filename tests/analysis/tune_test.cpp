@@ -253,6 +253,31 @@ TEST(Tune, GeneralVesselAbsoluteA22BothAlgorithmFamiliesAgree) {
   EXPECT_NEAR(values[0], values[1], 1e-6 * values[0]);
 }
 
+// Coupling a23 on the general vessel: M_A must stay positive semi-definite, a23² ≤ a22 a33
+// (Vessel rejects the rest; the objective treats that as infeasible). u_crit = 3 m/s needs a
+// coupling beyond that edge, so the closest point sits on it: a23 = −sqrt(a22 a33) with
+// a22 = 0.3 m = 1.5e6 kg and a33 = 0.3 m l_r² = 9.375e8 kg m² (samples::coupled_ship).
+TEST(Tune, CouplingStopsAtThePositiveDefiniteEdge) {
+  TuneTargets targets;
+  targets.critical_speed = CriticalSpeedTarget{3.0};
+  const TuneResult r = tune(samples::coupled_ship(), {{"a23", -6e7, 6e7}}, targets);
+  SCOPED_TRACE(r.brief_report());
+  EXPECT_EQ(r.status, TuneStatus::kNotReachable);
+  EXPECT_GT(r.infeasible_evaluations, 0);
+  const double edge = std::sqrt(1.5e6 * 9.375e8);
+  EXPECT_NEAR(param(r, "added_mass.a23").value, -edge, 1e-6 * edge);
+  EXPECT_FALSE(param(r, "added_mass.a23").at_bound);
+  EXPECT_NE(r.message.find("physical region"), std::string::npos);
+  EXPECT_NO_THROW(Vessel{r.spec});  // the reported point is feasible
+  int infeasible = 0;
+  for (const auto& h : r.history)
+    if (!h.feasible) {
+      ++infeasible;
+      EXPECT_EQ(h.objective, TuneOptions{}.infeasible_penalty);
+    }
+  EXPECT_EQ(infeasible, r.infeasible_evaluations);
+}
+
 TEST(Tune, FixedParameterIsDroppedNotFrozenInNlopt) {
   const NoteShip s;
   TuneTargets targets;
