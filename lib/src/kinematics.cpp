@@ -58,7 +58,9 @@ std::optional<double> relative_drift_angle(const Vec3& nu_r) {
 
 std::optional<double> pivot_point(const Vec3& nu) {
   if (nu(2) == 0.0) return std::nullopt;
-  return -nu(1) / nu(2);
+  const double x_p = -nu(1) / nu(2);
+  if (!std::isfinite(x_p)) return std::nullopt;  // r so small (subnormal) that −v/r overflows
+  return x_p;
 }
 
 std::optional<double> relative_pivot_point(const Vec3& nu_r) {

@@ -43,7 +43,7 @@ double relative_speed(const Vec3& nu_r);
 /// Relative drift angle β_r = atan2(v_r, u_r) of eq. (7) [rad]; undefined for U_r = 0.
 std::optional<double> relative_drift_angle(const Vec3& nu_r);
 
-/// Pivot point x_p = −v/r of eq. (26) [m, body x]; undefined at r = 0.
+/// Pivot point x_p = −v/r of eq. (26) [m, body x]; undefined at r = 0 (and where −v/r overflows).
 std::optional<double> pivot_point(const Vec3& nu);
 
 /// Fluid-relative pivot point x_pr = −v_r/r of eq. (28) [m]; undefined at r = 0.
