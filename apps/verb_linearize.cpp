@@ -1,12 +1,150 @@
-// Placeholder: the 'linearize' verb is being built (see the open issue); it fails honestly until
-// then.
+// `shipstab linearize`: the analytic Jacobian of eq. (9) at one operating point.
+#include <fmt/format.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <memory>
+
 #include "cli_common.h"
+#include "shipstab/analysis/linearize.h"
+#include "shipstab/analysis/stability.h"
 
 namespace shipstab::cli {
 
+namespace {
+
+struct LinearizeArgs {
+  VesselOptions vessel{};
+  OutputOptions output{};
+  std::string u{}, v{"0"}, r{"0"}, psi{"0"};
+  std::string current{}, force{};
+  bool equilibrium{false};
+  double tolerance{1e-8};
+};
+
+std::string matrix_text(const Eigen::MatrixXd& m) {
+  std::string out;
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    out += " ";
+    for (Eigen::Index j = 0; j < m.cols(); ++j)
+      out += fmt::format(" {:>22}", num(m(i, j) + 0.0));  // + 0.0: no "-0"
+    out += '\n';
+  }
+  return out;
+}
+
+std::string matrix_json(const Eigen::MatrixXd& m) {
+  std::string out = "[";
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    out += i ? ", [" : "[";
+    for (Eigen::Index j = 0; j < m.cols(); ++j) out += (j ? ", " : "") + json_num(m(i, j));
+    out += "]";
+  }
+  return out + "]";
+}
+
+std::string vector_json(const Eigen::VectorXd& v) {
+  std::string out = "[";
+  for (Eigen::Index i = 0; i < v.size(); ++i) out += (i ? ", " : "") + json_num(v(i));
+  return out + "]";
+}
+
+void run(const LinearizeArgs& a) {
+  check_output_path(a.output.out);
+  analysis::OperatingPoint op;
+  op.nu << parse_number(a.u, "--u"), parse_number(a.v, "--v"), parse_number(a.r, "--r");
+  op.p << 0.0, 0.0, parse_number(a.psi, "--psi");
+  if (!a.force.empty()) op.force = parse_vec3(a.force, "--force");
+  const Current current = a.current.empty() ? Current{} : parse_current(a.current, "--current");
+  if (!(a.tolerance > 0.0))
+    throw UsageError(fmt::format("--tolerance must be > 0, got {}", a.tolerance));
+  const Vessel vessel(resolve_spec(a.vessel));
+
+  const analysis::LinearModel3 lin =
+      a.equilibrium ? analysis::linearize_velocity(vessel, current, op, a.tolerance)
+                    : analysis::linearize_velocity_taylor(vessel, current, op);
+  const Eigen::EigenSolver<Mat3> es(lin.A, false);
+  std::vector<std::complex<double>> eig;
+  for (int i = 0; i < 3; ++i) eig.push_back(es.eigenvalues()(i));
+  std::sort(eig.begin(), eig.end(), [](const auto& x, const auto& y) {
+    return x.real() != y.real() ? x.real() > y.real() : x.imag() > y.imag();
+  });
+  const bool straight = op.nu(1) == 0.0 && op.nu(2) == 0.0 && current.speed == 0.0;
+  std::optional<Eigen::Matrix2d> eq21;
+  std::optional<std::array<double, 2>> eq22;
+  std::string why;
+  if (straight) {
+    eq21 = analysis::sway_yaw_matrix_closed_form(vessel, op.nu(0));
+    eq22 = analysis::sway_yaw_eigenvalues_closed_form(vessel, op.nu(0));
+    if (!eq21)
+      why = "vessel has couplings (non-diagonal M or D_l, x_g != 0) or isotropic sway drag";
+    else if (!eq22)
+      why = "eq. (22) has complex roots here (a22 < a11)";
+  } else {
+    why = "eq. (21) holds for v = r = 0 and no current only";
+  }
+
+  std::string out;
+  if (a.output.json) {
+    out += "{\n";
+    out += fmt::format("  \"nu\": {},\n  \"psi\": {},\n  \"force\": {},\n", vector_json(op.nu),
+                       json_num(op.p(2)), vector_json(op.force));
+    out += fmt::format("  \"current\": {{\"speed\": {}, \"direction\": {}}},\n",
+                       json_num(current.speed), json_num(current.direction));
+    out += fmt::format("  \"equilibrium_checked\": {},\n", a.equilibrium ? "true" : "false");
+    out += fmt::format("  \"A\": {},\n  \"B\": {},\n  \"f0\": {},\n", matrix_json(lin.A),
+                       matrix_json(lin.B), vector_json(lin.f0));
+    out += "  \"eigenvalues\": [";
+    for (std::size_t i = 0; i < eig.size(); ++i)
+      out += fmt::format("{}{{\"re\": {}, \"im\": {}}}", i ? ", " : "", json_num(eig[i].real()),
+                         json_num(eig[i].imag()));
+    out += "],\n";
+    out += fmt::format("  \"eq21\": {},\n", eq21 ? matrix_json(*eq21) : "null");
+    out += fmt::format(
+        "  \"eq22\": {},\n",
+        eq22 ? fmt::format("[{}, {}]", json_num((*eq22)[0]), json_num((*eq22)[1])) : "null");
+    out += fmt::format("  \"closed_form_note\": {}\n}}\n", json_str(why));
+  } else {
+    out += fmt::format("operating point: nu = ({}, {}, {}) [m/s, m/s, rad/s], psi = {} rad\n",
+                       num(op.nu(0)), num(op.nu(1)), num(op.nu(2)), num(op.p(2)));
+    out += fmt::format("force = ({}, {}, {}) [N, N, N m], current = {} m/s towards {} rad\n",
+                       num(op.force(0)), num(op.force(1)), num(op.force(2)), num(current.speed),
+                       num(current.direction));
+    out += fmt::format("equilibrium checked: {}\n", a.equilibrium ? "yes" : "no (Taylor model)");
+    out += "A = d nu_dot / d nu [1/s; rows u, v, r]:\n" + matrix_text(lin.A);
+    out += "B = d nu_dot / d force = M^-1:\n" + matrix_text(lin.B);
+    out += "f0 = nu_dot at the point:\n" + matrix_text(lin.f0.transpose());
+    out += "eigenvalues of A [1/s]:\n";
+    for (const auto& l : eig) out += fmt::format("  {} {:+}i\n", num(l.real()), l.imag());
+    if (eq21) out += "eq. (21) sway-yaw matrix:\n" + matrix_text(*eq21);
+    if (eq22) out += fmt::format("eq. (22) eigenvalues: {} {}\n", num((*eq22)[0]), num((*eq22)[1]));
+    if (!why.empty()) out += "eq. (21)/(22): n/a (" + why + ")\n";
+  }
+  write_output(a.output, out);
+}
+
+}  // namespace
+
 void register_linearize(CLI::App& app) {
-  auto* verb = app.add_subcommand("linearize", "(not yet available)");
-  verb->callback([] { throw NumericalFailure("verb 'linearize' is not implemented yet"); });
+  auto args = std::make_shared<LinearizeArgs>();
+  auto* verb = app.add_subcommand(
+      "linearize",
+      "Analytic Jacobian A = d nu_dot/d nu (3x3, fixed heading), B = M^-1 and the offset f0 at "
+      "one operating point; for v = r = 0 also the note's eq. (21) matrix and eq. (22) "
+      "eigenvalues");
+  add_vessel_options(*verb, args->vessel);
+  add_output_options(*verb, args->output);
+  verb->add_option("--u", args->u, "Surge speed u [m/s]")->required();
+  verb->add_option("--v", args->v, "Sway speed v [m/s] (default 0)");
+  verb->add_option("--r", args->r, "Yaw rate r [rad/s] (default 0)");
+  verb->add_option("--psi", args->psi, "Heading psi [rad] (matters with a current; default 0)");
+  verb->add_option("--current", args->current, "Current speed,direction [m/s, rad] (default none)");
+  verb->add_option("--force", args->force, "Force Fu,Fv,Fr [N, N, N m] (default 0,0,0)");
+  verb->add_flag("--equilibrium", args->equilibrium,
+                 "Require an equilibrium (|nu_dot| <= tolerance * scale), else exit 1");
+  verb->add_option("--tolerance", args->tolerance,
+                   "Relative equilibrium tolerance for --equilibrium (default 1e-8)");
+  verb->callback([args] { run(*args); });
 }
 
 }  // namespace shipstab::cli
