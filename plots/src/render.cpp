@@ -1,23 +1,34 @@
 #include "shipstab/plots/render.h"
 
-#include <fcntl.h>
 #include <fmt/format.h>
-#include <spawn.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <atomic>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <regex>
 #include <sstream>
+#include <thread>
 
 #include "shipstab/vessel_io.h"
 
-extern char** environ;
+// gnuplot-iostream (a 2014 snapshot) is not clean under our warning flags.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wshadow"
+#pragma GCC diagnostic ignored "-Wconversion"
+#pragma GCC diagnostic ignored "-Wsign-conversion"
+#pragma GCC diagnostic ignored "-Wunused-parameter"
+#pragma GCC diagnostic ignored "-Wpedantic"
+#pragma GCC diagnostic ignored "-Wdeprecated-declarations"
+#include <gnuplot-iostream.h>
+#pragma GCC diagnostic pop
 
 #ifndef SHIPSTAB_VERSION
 #define SHIPSTAB_VERSION "unknown"
@@ -253,31 +264,110 @@ std::string script_text(const Figure& figure) {
 
 namespace {
 
-struct Running {
-  pid_t pid{-1};
-  std::size_t index{0};
-  fs::path png_tmp, svg_tmp, log_tmp;
-};
+// Single-quoted for /bin/sh: ' becomes '\''.
+std::string sh_quote(const std::string& text) {
+  std::string out = "'";
+  for (const char c : text) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
 
-std::string last_line(const fs::path& file) {
-  std::ifstream in(file);
+// An error line of gnuplot's stderr: "line N: ..." that is not a warning, or "error" anywhere.
+bool is_error_line(const std::string& line) {
+  static const std::regex located("line [0-9]+:");
+  std::string lower = line;
+  std::transform(lower.begin(), lower.end(), lower.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (lower.find("error") != std::string::npos) return true;
+  return std::regex_search(lower, located) && lower.find("warning") == std::string::npos;
+}
+
+// The last error line of the log, trimmed; empty if there is none.
+std::string last_error(const fs::path& log) {
+  std::ifstream in(log);
   std::string line, last;
   while (std::getline(in, line))
-    if (!line.empty() && line.find_first_not_of(" \t^") != std::string::npos) last = line;
+    if (is_error_line(line))
+      last = line.substr(std::min(line.find_first_not_of(" \t"), line.size()));
   return last;
 }
 
-std::uintmax_t size_or_zero(const fs::path& p) {
+bool png_valid(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  char sig[8] = {};
+  in.read(sig, 8);
+  return in.gcount() == 8 && std::memcmp(sig, "\x89PNG\r\n\x1a\n", 8) == 0;
+}
+
+bool svg_valid(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  const std::string s = ss.str();
+  return s.find("<svg") != std::string::npos && s.find("</svg>") != std::string::npos;
+}
+
+// Renders one (valid, already written) figure through a gnuplot-iostream pipe. The shell
+// command starts gnuplot in `dir` with its stdin on the pipe and stderr in a log, closes its
+// own copy of the pipe (so a gnuplot that dies makes our writes fail with EPIPE instead of
+// blocking) and records gnuplot's exit status in a file.
+void render_one(const Figure& f, const fs::path& dir, const fs::path& gnuplot, FigureOutput& out) {
+  const fs::path png_tmp = dir / fmt::format(".{}.png.tmp{}", f.name, ::getpid());
+  const fs::path svg_tmp = dir / fmt::format(".{}.svg.tmp{}", f.name, ::getpid());
+  const fs::path log_tmp = dir / fmt::format(".{}.log.tmp{}", f.name, ::getpid());
+  const fs::path status_tmp = dir / fmt::format(".{}.status.tmp{}", f.name, ::getpid());
+  const std::string cmd = fmt::format(
+      "cd {} && exec 3<&0 </dev/null && {{ {} <&3 3<&- 2>{} & exec 3<&-; wait $!; "
+      "echo $? >{}; }}",
+      sh_quote(dir.string()), sh_quote(gnuplot.string()), sh_quote(log_tmp.filename().string()),
+      sh_quote(status_tmp.filename().string()));
   std::error_code ec;
-  const auto n = fs::file_size(p, ec);
-  return ec ? 0 : n;
+  try {
+    Gnuplot gp(cmd);
+    gp << "png_out = " << quote(png_tmp.filename().string()) << "\n"
+       << "svg_out = " << quote(svg_tmp.filename().string()) << "\n"
+       << script_text(f) << "unset output\nexit\n";
+  } catch (const std::exception& e) {  // popen failed: nothing ran
+    out.status = RenderStatus::kFailed;
+    out.message = fmt::format("cannot start gnuplot through a pipe: {}", e.what());
+  }
+  // ~Gnuplot closed the pipe and waited for the shell, which waited for gnuplot.
+  if (out.status != RenderStatus::kFailed) {
+    std::ifstream st(status_tmp);
+    int code = -1;
+    if (!(st >> code)) code = -1;
+    out.exit_code = code;
+    const std::string err = last_error(log_tmp);
+    if (code == 0 && err.empty() && png_valid(png_tmp) && svg_valid(svg_tmp)) {
+      out.png = dir / (f.name + ".png");
+      out.svg = dir / (f.name + ".svg");
+      fs::rename(png_tmp, out.png, ec);
+      if (!ec) fs::rename(svg_tmp, out.svg, ec);
+      if (ec) {
+        out.status = RenderStatus::kFailed;
+        out.message = fmt::format("cannot rename the rendered figure: {}", ec.message());
+        fs::remove(out.png, ec);
+        out.png.clear();
+        out.svg.clear();
+      } else {
+        out.status = RenderStatus::kRendered;
+      }
+    } else {
+      out.status = RenderStatus::kFailed;
+      out.message = err.empty() ? fmt::format(
+                                      "gnuplot exited with status {} (no valid PNG/SVG "
+                                      "written)",
+                                      code)
+                                : fmt::format("gnuplot exited with status {}: {}", code, err);
+    }
+  }
+  for (const auto& p : {png_tmp, svg_tmp, log_tmp, status_tmp}) fs::remove(p, ec);
 }
 
 }  // namespace
 
 RenderSummary render_figures(const std::vector<Figure>& figures, const fs::path& dir,
                              const RenderOptions& options) {
-  std::signal(SIGPIPE, SIG_IGN);
+  std::signal(SIGPIPE, SIG_IGN);  // a gnuplot that dies early must not kill us
   const auto t0 = std::chrono::steady_clock::now();
   RenderSummary summary;
   summary.figures.resize(figures.size());
@@ -293,7 +383,6 @@ RenderSummary render_figures(const std::vector<Figure>& figures, const fs::path&
     if (!f.is_valid(&why)) {
       out.status = RenderStatus::kInvalid;
       out.message = why;
-      ++summary.failed;
       continue;
     }
     out.dat = dir / (f.name + ".dat");
@@ -307,103 +396,28 @@ RenderSummary render_figures(const std::vector<Figure>& figures, const fs::path&
       out.status = RenderStatus::kGnuplotMissing;
       out.message = "gnuplot not found on PATH";
     } else {
+      out.status = RenderStatus::kInvalid;  // until rendered or failed
       to_run.push_back(i);
     }
   }
 
-  const int jobs = std::max(1, options.jobs);
-  std::vector<Running> running;
-  std::size_t next = 0;
-  const std::string tag = std::to_string(::getpid());
-  auto finish = [&](const Running& r, int wstatus) {
-    FigureOutput& out = summary.figures[r.index];
-    const Figure& f = figures[r.index];
-    const bool exited_ok = WIFEXITED(wstatus) && WEXITSTATUS(wstatus) == 0;
-    out.exit_code = WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : 128 + WTERMSIG(wstatus);
-    std::error_code ec;
-    if (exited_ok && size_or_zero(r.png_tmp) > 0 && size_or_zero(r.svg_tmp) > 0) {
-      out.png = dir / (f.name + ".png");
-      out.svg = dir / (f.name + ".svg");
-      fs::rename(r.png_tmp, out.png, ec);
-      if (!ec) fs::rename(r.svg_tmp, out.svg, ec);
-      if (ec) {
-        out.status = RenderStatus::kFailed;
-        out.message = fmt::format("cannot rename the rendered figure: {}", ec.message());
-        out.png.clear();
-        out.svg.clear();
-      } else {
-        out.status = RenderStatus::kRendered;
-        ++summary.rendered;
-      }
-    } else {
-      out.status = RenderStatus::kFailed;
-      const std::string err = last_line(r.log_tmp);
-      out.message = fmt::format("gnuplot exited with status {}{}{}", out.exit_code,
-                                err.empty() ? "" : ": ", err);
-    }
-    if (out.status != RenderStatus::kRendered) ++summary.failed;
-    fs::remove(r.png_tmp, ec);
-    fs::remove(r.svg_tmp, ec);
-    fs::remove(r.log_tmp, ec);
+  // One gnuplot per figure, `jobs` at a time (each worker thread owns its Gnuplot pipe).
+  std::atomic<std::size_t> next{0};
+  auto worker = [&] {
+    for (std::size_t k = next++; k < to_run.size(); k = next++)
+      render_one(figures[to_run[k]], dir, *summary.gnuplot, summary.figures[to_run[k]]);
   };
-
-  while (next < to_run.size() || !running.empty()) {
-    while (next < to_run.size() && static_cast<int>(running.size()) < jobs) {
-      const std::size_t i = to_run[next++];
-      const Figure& f = figures[i];
-      Running r;
-      r.index = i;
-      r.png_tmp = dir / fmt::format(".{}.png.tmp{}", f.name, tag);
-      r.svg_tmp = dir / fmt::format(".{}.svg.tmp{}", f.name, tag);
-      r.log_tmp = dir / fmt::format(".{}.log.tmp{}", f.name, tag);
-      const std::string assign =
-          fmt::format("png_out={}; svg_out={}", quote(r.png_tmp.filename().string()),
-                      quote(r.svg_tmp.filename().string()));
-      const std::string gp_name = f.name + ".gp";
-      const std::string prog = summary.gnuplot->string();
-      std::vector<std::string> args{prog, "-e", assign, gp_name};
-      std::vector<char*> argv;
-      for (auto& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      posix_spawn_file_actions_t fa;
-      posix_spawn_file_actions_init(&fa);
-      posix_spawn_file_actions_addchdir_np(&fa, dir.c_str());
-      posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-      posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
-      posix_spawn_file_actions_addopen(&fa, 2, r.log_tmp.filename().c_str(),
-                                       O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      pid_t pid = -1;
-      const int rc = ::posix_spawn(&pid, prog.c_str(), &fa, nullptr, argv.data(), environ);
-      posix_spawn_file_actions_destroy(&fa);
-      if (rc != 0) {
-        FigureOutput& out = summary.figures[i];
-        out.status = RenderStatus::kFailed;
-        out.message = fmt::format("cannot start {}: {}", prog, std::strerror(rc));
-        ++summary.failed;
-        continue;
-      }
-      ++summary.processes;
-      r.pid = pid;
-      running.push_back(r);
-    }
-    if (running.empty()) break;
-    int wstatus = 0;
-    const pid_t done = ::waitpid(-1, &wstatus, 0);
-    if (done < 0) {
-      if (errno == EINTR) continue;
-      for (const Running& r : running) {  // cannot wait: treat the rest as failed
-        ::waitpid(r.pid, &wstatus, 0);
-        finish(r, wstatus);
-      }
-      running.clear();
-      break;
-    }
-    for (std::size_t k = 0; k < running.size(); ++k)
-      if (running[k].pid == done) {
-        finish(running[k], wstatus);
-        running.erase(running.begin() + static_cast<std::ptrdiff_t>(k));
-        break;
-      }
+  const std::size_t jobs =
+      std::min(to_run.size(), static_cast<std::size_t>(std::max(1, options.jobs)));
+  std::vector<std::thread> threads;
+  for (std::size_t t = 1; t < jobs; ++t) threads.emplace_back(worker);
+  if (!to_run.empty()) worker();
+  for (auto& t : threads) t.join();
+  summary.processes = static_cast<int>(to_run.size());
+  for (const auto& out : summary.figures) {
+    if (out.status == RenderStatus::kRendered) ++summary.rendered;
+    if (out.status == RenderStatus::kFailed || out.status == RenderStatus::kInvalid)
+      ++summary.failed;
   }
 
   if (!options.run_gnuplot)

@@ -160,19 +160,38 @@ TEST(Render, RendersPngAndSvgWithGnuplot) {
   fs::remove_all(dir);
 }
 
-TEST(Render, FailedGnuplotLeavesNoImage) {
-  // A fake gnuplot that writes half a PNG to the requested output and fails: the renderer must
-  // report the failure with the error line and leave neither the partial file nor a temp file.
-  const fs::path dir = fresh_dir("fail");
+namespace {
+// Writes an executable fake `gnuplot` into dir/bin with the given shell body.
+fs::path fake_gnuplot(const fs::path& dir, const std::string& body) {
   const fs::path bin = dir / "bin";
   fs::create_directories(bin);
   const fs::path fake = bin / "gnuplot";
-  std::ofstream(fake) << "#!/bin/sh\n"
-                         "out=$(echo \"$2\" | sed \"s/png_out='\\([^']*\\)'.*/\\1/\")\n"
-                         "printf 'half' > \"$out\"\n"
-                         "echo 'line 3: undefined variable: oops' >&2\n"
-                         "exit 1\n";
+  std::ofstream(fake) << "#!/bin/sh\n" << body;
   fs::permissions(fake, fs::perms::owner_all);
+  return fake;
+}
+
+void expect_nothing_rendered(const fs::path& out) {
+  EXPECT_FALSE(fs::exists(out / "sample.png"));
+  EXPECT_FALSE(fs::exists(out / "sample.svg"));
+  EXPECT_TRUE(fs::exists(out / "sample.dat"));
+  EXPECT_TRUE(fs::exists(out / "sample.gp"));
+  EXPECT_FALSE(has_temp_files(out));
+}
+}  // namespace
+
+TEST(Render, FailedGnuplotLeavesNoImage) {
+  // A fake gnuplot that reads the script from the gnuplot-iostream pipe, writes half a PNG to
+  // the temporary output named there and fails: the renderer must report the failure with the
+  // error line and leave neither the partial file nor a temp file.
+  const fs::path dir = fresh_dir("fail");
+  const fs::path fake =
+      fake_gnuplot(dir,
+                   "out=$(sed -n \"s/^png_out = '\\([^']*\\)'.*/\\1/p\" | head -n 1)\n"
+                   "test -n \"$out\" || exit 7\n"
+                   "printf 'half' > \"$out\"\n"
+                   "echo 'line 3: undefined variable: oops' >&2\n"
+                   "exit 1\n");
   const fs::path out = dir / "out";
   fs::create_directories(out);
   RenderOptions o;
@@ -180,15 +199,66 @@ TEST(Render, FailedGnuplotLeavesNoImage) {
   const auto summary = render_figures({sample_figure()}, out, o);
   ASSERT_EQ(summary.figures.size(), 1u);
   EXPECT_EQ(summary.figures[0].status, RenderStatus::kFailed);
-  EXPECT_EQ(summary.figures[0].exit_code, 1);
-  EXPECT_NE(summary.figures[0].message.find("undefined variable: oops"), std::string::npos)
+  EXPECT_EQ(summary.figures[0].exit_code, 1);  // 7 would mean: no png_out line on the pipe
+  EXPECT_NE(summary.figures[0].message.find("line 3: undefined variable: oops"), std::string::npos)
       << summary.figures[0].message;
   EXPECT_EQ(summary.failed, 1);
-  EXPECT_FALSE(fs::exists(out / "sample.png"));
-  EXPECT_FALSE(fs::exists(out / "sample.svg"));
-  EXPECT_TRUE(fs::exists(out / "sample.dat"));
-  EXPECT_TRUE(fs::exists(out / "sample.gp"));
-  EXPECT_FALSE(has_temp_files(out));
+  expect_nothing_rendered(out);
+  fs::remove_all(dir);
+}
+
+TEST(Render, ErrorLineFailsEvenWithExitZeroAndValidFiles) {
+  // gnuplot reading a pipe goes on after an error; a fake that writes a valid PNG signature and
+  // a closed SVG but logs an error and exits 0 must still count as failed.
+  const fs::path dir = fresh_dir("errline");
+  const fs::path fake = fake_gnuplot(
+      dir,
+      "in=$(cat)\n"
+      "png=$(echo \"$in\" | sed -n \"s/^png_out = '\\([^']*\\)'.*/\\1/p\" | head -n 1)\n"
+      "svg=$(echo \"$in\" | sed -n \"s/^svg_out = '\\([^']*\\)'.*/\\1/p\" | head -n 1)\n"
+      "printf '\\211PNG\\r\\n\\032\\nrest' > \"$png\"\n"
+      "echo '<svg></svg>' > \"$svg\"\n"
+      "echo '         line 0: warning: Skipping data file with no valid points' >&2\n"
+      "echo '         line 12: x_min should not equal x_max!' >&2\n"
+      "exit 0\n");
+  const fs::path out = dir / "out";
+  fs::create_directories(out);
+  RenderOptions o;
+  o.gnuplot = fake;
+  const auto summary = render_figures({sample_figure()}, out, o);
+  EXPECT_EQ(summary.figures[0].status, RenderStatus::kFailed);
+  EXPECT_EQ(summary.figures[0].exit_code, 0);
+  // The last *error* line is reported, not the warning.
+  EXPECT_NE(summary.figures[0].message.find("line 12: x_min should not equal x_max!"),
+            std::string::npos)
+      << summary.figures[0].message;
+  EXPECT_EQ(summary.figures[0].message.find("warning"), std::string::npos);
+  expect_nothing_rendered(out);
+  fs::remove_all(dir);
+}
+
+TEST(Render, GnuplotThatDiesWithoutReadingDoesNotHangOrKill) {
+  // Exits at once without reading the pipe: our writes hit EPIPE (SIGPIPE ignored), the figure
+  // fails with its exit status, and the other figure of the batch is still handled.
+  const fs::path dir = fresh_dir("dies");
+  const fs::path fake = fake_gnuplot(dir, "exit 3\n");
+  const fs::path out = dir / "out";
+  fs::create_directories(out);
+  RenderOptions o;
+  o.gnuplot = fake;
+  Figure big = sample_figure();
+  big.name = "big";  // a script far larger than a pipe buffer (64 KiB)
+  for (int i = 0; i < 4000; ++i) big.panels[0].vertical_lines.push_back({0.001 * i, "v", true});
+  const auto summary = render_figures({sample_figure(), big}, out, o);
+  ASSERT_EQ(summary.figures.size(), 2u);
+  for (const auto& f : summary.figures) {
+    EXPECT_EQ(f.status, RenderStatus::kFailed) << f.name;
+    EXPECT_EQ(f.exit_code, 3) << f.name;
+    EXPECT_NE(f.message.find("status 3"), std::string::npos) << f.message;
+  }
+  EXPECT_EQ(summary.failed, 2);
+  EXPECT_EQ(summary.processes, 2);
+  expect_nothing_rendered(out);
   fs::remove_all(dir);
 }
 

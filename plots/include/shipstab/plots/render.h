@@ -1,7 +1,10 @@
 // Writes each Figure as NAME.dat + NAME.gp (a standalone gnuplot script that reads NAME.dat and
-// writes NAME.png and NAME.svg; `gnuplot NAME.gp` in that folder re-creates both) and runs
-// gnuplot on it. Every file is written to a temporary name in the same folder and renamed only
-// when complete, so a failed figure never leaves a half-written file.
+// writes NAME.png and NAME.svg; `gnuplot NAME.gp` in that folder re-creates both) and renders it
+// by streaming the same script (outputs preset to temporary names) into gnuplot through a
+// gnuplot-iostream pipe (<gnuplot-iostream.h>). A figure counts as rendered only when gnuplot's
+// stderr holds no error line ("line N: ..." other than warnings, or "error"), it exited 0, and
+// the PNG (signature) and SVG (</svg>) are valid. Every file is written to a temporary name in the
+// same folder and renamed only when complete, so a failed figure never leaves a half-written file.
 #pragma once
 
 #include <filesystem>
@@ -35,7 +38,7 @@ struct RenderOptions {
   std::optional<std::filesystem::path> gnuplot{};
   /// false: write only .dat and .gp (the report's --no-plots).
   bool run_gnuplot{true};
-  /// gnuplot processes run at the same time, >= 1, default 2 (one per core here).
+  /// gnuplot pipes run at the same time (one worker thread each), >= 1, default 2.
   int jobs{2};
 };
 
@@ -53,7 +56,7 @@ struct FigureOutput {
   RenderStatus status{RenderStatus::kInvalid};
   std::string message{};
   std::filesystem::path dat{}, gp{}, png{}, svg{};  ///< empty when not written
-  int exit_code{0};                                 ///< of gnuplot, when it ran
+  int exit_code{0};                                 ///< of gnuplot, when it ran (-1: not known)
 };
 
 struct RenderSummary {
