@@ -15,7 +15,7 @@
 
 namespace {
 
-struct Run {
+struct CliRun {
   int code{-1};
   std::string out, err;
 };
@@ -33,11 +33,11 @@ std::string tmp_path(const std::string& name) {
       .string();
 }
 
-Run run(const std::string& args) {
+CliRun run(const std::string& args) {
   const std::string o = tmp_path("stdout"), e = tmp_path("stderr");
   const std::string cmd = std::string(SHIPSTAB_CLI) + " " + args + " >" + o + " 2>" + e;
   const int status = std::system(cmd.c_str());
-  Run r;
+  CliRun r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.out = slurp(o);
   r.err = slurp(e);
@@ -68,7 +68,7 @@ int line_count(const std::string& text) {
 }
 
 TEST(StabilityCli, CriticalSpeedJsonEqualsTheLibrary) {
-  const Run r = run("critical-speed --json");
+  const CliRun r = run("critical-speed --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto lib = shipstab::analysis::critical_speed(shipstab::Vessel());
   ASSERT_TRUE(lib.u_crit && lib.closed_form);
@@ -85,7 +85,7 @@ TEST(StabilityCli, CriticalSpeedJsonEqualsTheLibrary) {
 }
 
 TEST(StabilityCli, CriticalSpeedTextAndNoCrossing) {
-  Run r = run("critical-speed");
+  CliRun r = run("critical-speed");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("eq. (24): 4.55"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("d u_crit / d added_mass.a22_ratio"), std::string::npos) << r.out;
@@ -104,7 +104,7 @@ TEST(StabilityCli, CriticalSpeedTextAndNoCrossing) {
 
 TEST(StabilityCli, SweepCsvFlipsSignAtTheCriticalSpeed) {
   const std::string f = tmp_path("sweep.csv");
-  const Run r = run("sweep --u-min 1 --u-max 9 --n 33 --out " + f);
+  const CliRun r = run("sweep --u-min 1 --u-max 9 --n 33 --out " + f);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto rows = lines(slurp(f));
   std::filesystem::remove(f);
@@ -127,15 +127,15 @@ TEST(StabilityCli, ShardsAndThreadsReproduceTheSingleRun) {
   const std::string base =
       "sweep --u-min 0.5 --u-max 12 --n 40 --param a22 --from 0.1 --to 0.5 "
       "--n-param 7 --chunk 16";
-  const Run single = run(base + " --threads 1");
+  const CliRun single = run(base + " --threads 1");
   ASSERT_EQ(single.code, 0) << single.err;
   EXPECT_EQ(line_count(single.out), 1 + 40 * 7);
-  const Run threaded = run(base + " --threads 3");
+  const CliRun threaded = run(base + " --threads 3");
   ASSERT_EQ(threaded.code, 0) << threaded.err;
   EXPECT_EQ(threaded.out, single.out);
   std::string joined;
   for (int k = 1; k <= 3; ++k) {
-    const Run s =
+    const CliRun s =
         run(base + " --shard " + std::to_string(k) + "/3" + (k > 1 ? " --no-header" : ""));
     ASSERT_EQ(s.code, 0) << s.err;
     joined += s.out;
@@ -154,7 +154,7 @@ TEST(StabilityCli, SweepBadFlagsExit2NamingTheFlag) {
       {"sweep --u-min 1 --u-max 9 --n 5 --subsystem nope", "--subsystem"},
   };
   for (const auto& [args, flag] : cases) {
-    const Run r = run(args);
+    const CliRun r = run(args);
     EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
     EXPECT_EQ(line_count(r.err), 1) << args << "\n" << r.err;
     EXPECT_NE(r.err.find(flag), std::string::npos) << args << "\n" << r.err;
@@ -162,7 +162,7 @@ TEST(StabilityCli, SweepBadFlagsExit2NamingTheFlag) {
 }
 
 TEST(StabilityCli, LinearizeEq21AndEquilibrium) {
-  Run r = run("linearize --u 3 --json");
+  CliRun r = run("linearize --u 3 --json");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.out.find("\"eq21\": null"), std::string::npos) << r.out;
   // eq. (22) eigenvalues printed equal the library's closed form.
