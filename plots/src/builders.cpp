@@ -120,7 +120,7 @@ Figure stability_map_figure(const StabilityMap& map) {
   f.caption =
       "Colour: largest real eigenvalue of the sway–yaw system (blue stable, red unstable). "
       "Lines: the threshold d22 d33 = m11 (a22 − a11) u0² of eq. (23)–(24) solved for a22/m, "
-      "and the numerical threshold per u0 column; the vessel's own a22/m dashed.";
+      "and the numerical critical speed per a22/m row; the vessel's own a22/m dashed.";
   Panel p;
   p.title = "max Re λ(u0, a22/m)";
   p.x_label = "u0 [m/s]";
@@ -139,9 +139,9 @@ Figure stability_map_figure(const StabilityMap& map) {
   cf.x = map.u0;
   cf.y = map.threshold_closed_form;
   p.series.push_back(std::move(cf));
-  Series nu = line("threshold, numerical root per u0", Style::kPoints, 3);
-  nu.x = map.u0;
-  nu.y = map.threshold_numeric;
+  Series nu = line("threshold, numerical u_crit per a22/m", Style::kPoints, 3);
+  nu.x = map.threshold_numeric_u0;
+  nu.y = map.a22_ratio;
   nu.point_size = 0.8;
   p.series.push_back(std::move(nu));
   Series own =
@@ -228,7 +228,7 @@ Figure turn_branches_figure(const std::vector<TurnBranch>& branches, double u_cr
   return f;
 }
 
-Figure pivot_figure(const std::vector<TurnBranch>& branches) {
+Figure pivot_figure(const std::vector<PivotCurve>& curves) {
   Figure f;
   f.name = "pivot_point";
   f.title =
@@ -242,13 +242,12 @@ Figure pivot_figure(const std::vector<TurnBranch>& branches) {
   p.x_label = "r [rad/s]";
   p.y_label = "x_p [m]";
   int color = 1;
-  for (const TurnBranch& b : branches) {
+  for (const PivotCurve& b : curves) {
     Series s = line(fmt::format("steady turn, u = {} m/s", g(b.u)), Style::kSolid, color);
-    for (const auto& e : b.points)
-      if (e.pivot_point && std::abs(e.nu(2)) > 0) {
-        s.x.push_back(e.nu(2));
-        s.y.push_back(*e.pivot_point);
-      }
+    for (const auto& pt : b.points) {
+      s.x.push_back(pt.r);
+      s.y.push_back(pt.x_p);
+    }
     Series est = line(fmt::format("eq. (27), u = {} m/s: {} m", g(b.u), g(b.linear_pivot)),
                       Style::kDashed, color);
     if (!s.x.empty()) {
@@ -326,7 +325,7 @@ Figure time_series_figure(const SimulationResult& result, const Current& current
   };
   const std::size_t n = result.samples.size();
   std::vector<double> t(n), u(n), v(n), ur(n), vr(n), psi(n), r(n), U(n), Ur(n), beta(n), beta_r(n),
-      xp(n), xpr(n);
+      xp(n, kNaN), xpr(n, kNaN);
   double unwrap = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     const Sample& s = result.samples[i];
@@ -347,10 +346,16 @@ Figure time_series_figure(const SimulationResult& result, const Current& current
     Ur[i] = relative_speed(nu_r);
     beta[i] = drift_angle(s.nu).value_or(kNaN);
     beta_r[i] = relative_drift_angle(nu_r).value_or(kNaN);
-    const bool turning = std::abs(s.nu(2)) > 1e-4;
-    auto clip = [clip_x_p](double x) { return std::abs(x) <= clip_x_p ? x : kNaN; };
-    xp[i] = turning ? clip(-s.nu(1) / s.nu(2)) : kNaN;
-    xpr[i] = turning ? clip(-nu_r(1) / s.nu(2)) : kNaN;
+  }
+  analysis::PivotSeriesOptions po;
+  po.min_yaw_rate = 1e-4;  // [rad/s]: −v/r is dominated by round-off below
+  const auto pivot = analysis::pivot_series(result, current, po);
+  auto clip = [clip_x_p](const std::optional<double>& x) {
+    return x && std::abs(*x) <= clip_x_p ? *x : kNaN;
+  };
+  for (std::size_t i = 0; i < n && i < pivot.size(); ++i) {
+    xp[i] = clip(pivot[i].x_p);
+    xpr[i] = clip(pivot[i].x_pr);
   }
   auto add = [&](Panel& p, std::string title, const std::vector<double>& y, Style st, int c) {
     Series s = line(std::move(title), st, c);

@@ -3,15 +3,17 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <boost/math/tools/roots.hpp>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <numbers>
 
+#include "shipstab/analysis/branch.h"
+#include "shipstab/analysis/pivot.h"
 #include "shipstab/analysis/stability.h"
 #include "shipstab/analysis/steady_turn.h"
+#include "shipstab/analysis/sweep.h"
 #include "shipstab/analysis/tune.h"
 #include "shipstab/plots/builders.h"
 
@@ -87,78 +89,59 @@ json matrix_json(const Mat3& m) {
   return a;
 }
 
-std::vector<std::complex<double>> sorted_eigenvalues(const Vessel& v, double u0) {
-  auto e = an::eigenvalues_at(v, u0, an::Subsystem::kSwayYaw);
-  std::sort(e.begin(), e.end(), [](auto a, auto b) {
-    return a.real() != b.real() ? a.real() > b.real() : a.imag() > b.imag();
-  });
-  return e;
-}
-
-EigenSweep eigen_sweep(const Vessel& v, double u_lo, double u_hi, int n) {
+// Eigenvalues about straight motion over u0 in [u_lo, u_hi] (n speeds) by analysis::sweep.
+EigenSweep eigen_sweep(const VesselSpec& spec, double u_lo, double u_hi, long n) {
+  an::SweepOptions o;
+  o.u_min = u_lo;
+  o.u_max = u_hi;
+  o.n_u = n;
+  o.subsystem = an::Subsystem::kSwayYaw;
   EigenSweep s;
-  for (int i = 0; i < n; ++i) {
-    const double u = u_lo + (u_hi - u_lo) * i / (n - 1);
-    s.u0.push_back(u);
-    s.eigenvalues.push_back(sorted_eigenvalues(v, u));
-    s.max_real.push_back(an::max_real_eigenvalue(v, u, an::Subsystem::kSwayYaw));
+  const auto count = static_cast<std::size_t>(an::eigenvalue_count(o.subsystem));
+  for (const an::SweepPoint& p : an::sweep(spec, o)) {  // descending real part per point
+    s.u0.push_back(p.u0);
+    s.eigenvalues.emplace_back(p.eigenvalues.begin(),
+                               p.eigenvalues.begin() + static_cast<std::ptrdiff_t>(count));
+    s.max_real.push_back(p.max_real);
   }
   return s;
 }
 
-// Sign-change root of f on [lo, hi] by TOMS 748; nullopt if no sign change or no convergence.
-template <class F>
-std::optional<double> root(F f, double lo, double hi) {
-  const double flo = f(lo), fhi = f(hi);
-  if (!std::isfinite(flo) || !std::isfinite(fhi) || flo * fhi > 0) return std::nullopt;
-  if (flo == 0) return lo;
-  if (fhi == 0) return hi;
-  std::uintmax_t it = 100;
-  const auto r = boost::math::tools::toms748_solve(
-      f, lo, hi, flo, fhi, boost::math::tools::eps_tolerance<double>(50), it);
-  if (it >= 100) return std::nullopt;
-  return 0.5 * (r.first + r.second);
+// The steady-turn branch at fixed surge speed u by pseudo-arclength continuation, |r| <= r_max.
+an::BranchResult turn_branch(const Vessel& v, double u, double r_max) {
+  an::BranchOptions o;
+  o.mode = an::BranchMode::kFixedSpeed;
+  o.u = u;
+  o.r_max = r_max;
+  o.max_step = 0.02;  // [-] scaled arclength: smooth curves for the figure (default 0.1)
+  return an::continue_branch(v, Current{}, o);
 }
 
-struct Turns {
-  std::vector<TurnBranch> branches;
-  std::vector<std::string> problems;
-};
+TurnBranch to_turn_branch(const Vessel& v, double u, const an::BranchResult& br) {
+  TurnBranch b;
+  b.u = u;
+  b.linear_pivot = an::pivot_point_linear(v, u);
+  for (const auto& p : br.points) b.points.push_back(p.equilibrium);
+  for (const auto& f : br.folds) b.folds.push_back(f.equilibrium);
+  return b;
+}
 
-Turns turn_branches(const Vessel& v, const std::vector<double>& speeds, double r_max, int n) {
-  Turns t;
-  const double m11 = v.mass_matrix()(0, 0), d22 = v.linear_damping()(1, 1);
-  for (const double u : speeds) {
-    TurnBranch b;
-    b.u = u;
-    b.linear_pivot = m11 * u / d22;
-    for (int i = 0; i < n; ++i) {
-      const double r = -r_max + 2 * r_max * i / (n - 1);
-      const auto res = an::steady_turn(v, Current{}, u, r);
-      if (!res.usable()) {
-        t.problems.push_back(
-            fmt::format("steady turn u = {} m/s, r = {} rad/s: {}", u, r, res.brief_report()));
-        continue;
-      }
-      b.points.push_back(res.equilibrium);
-    }
-    // Folds: turning points of F_r(r), refined by the vertex of the parabola through 3 points.
-    for (std::size_t i = 1; i + 1 < b.points.size(); ++i) {
-      const double f0 = b.points[i - 1].force(2), f1 = b.points[i].force(2),
-                   f2 = b.points[i + 1].force(2);
-      if ((f1 - f0) * (f2 - f1) >= 0) continue;
-      const double r0 = b.points[i - 1].nu(2), r1 = b.points[i].nu(2), r2 = b.points[i + 1].nu(2);
-      const double den = (r0 - r1) * (r0 - r2) * (r1 - r2);
-      const double a = (r2 * (f1 - f0) + r1 * (f0 - f2) + r0 * (f2 - f1)) / den;
-      const double bb = (r2 * r2 * (f0 - f1) + r1 * r1 * (f2 - f0) + r0 * r0 * (f1 - f2)) / den;
-      double rv = a != 0 ? -bb / (2 * a) : r1;
-      if (!(rv > r0 && rv < r2)) rv = r1;
-      const auto res = an::steady_turn(v, Current{}, u, rv);
-      if (res.usable()) b.folds.push_back(res.equilibrium);
-    }
-    t.branches.push_back(std::move(b));
+// Pivot point of the steady turns at u for r in [−r_max, r_max] \ {0} (n per side), by
+// analysis::pivot_along_turns.
+PivotCurve pivot_curve(const Vessel& v, double u, double r_max, int n, std::string* problem) {
+  PivotCurve c;
+  c.u = u;
+  c.linear_pivot = an::pivot_point_linear(v, u);
+  for (const double side : {-1.0, 1.0}) {
+    const auto fam = an::pivot_along_turns(v, Current{}, u, side * r_max, n);
+    if (!fam.usable() && problem != nullptr)
+      *problem = fmt::format("pivot point along steady turns, u = {} m/s: {}", u, fam.message);
+    if (side < 0)
+      c.points.insert(c.points.end(), fam.points.rbegin(), fam.points.rend());
+    else
+      c.points.insert(c.points.end(), fam.points.begin(), fam.points.end());
   }
-  return t;
+  return c;
 }
 
 struct SimRun {
@@ -273,14 +256,15 @@ ReportResult write_report(const VesselSpec& spec, const ReportOptions& options) 
   std::string eig_rows;
   J["eigenvalues"] = json::array();
   for (const double u0 : eig_speeds) {
-    const auto num = sorted_eigenvalues(vessel, u0);
+    const EigenSweep at = eigen_sweep(spec, u0, u0, 1);
+    const auto& num = at.eigenvalues.front();
     const auto cf = an::sway_yaw_eigenvalues_closed_form(vessel, u0);
     json je;
     je["u0"] = u0;
     je["closed_form"] = cf ? json{(*cf)[0], (*cf)[1]} : json(nullptr);
     je["numeric"] = json::array();
     for (const auto& l : num) je["numeric"].push_back({{"re", l.real()}, {"im", l.imag()}});
-    je["max_real"] = an::max_real_eigenvalue(vessel, u0, an::Subsystem::kSwayYaw);
+    je["max_real"] = at.max_real.front();
     J["eigenvalues"].push_back(je);
     for (std::size_t k = 0; k < num.size(); ++k) {
       const double c = cf && k < 2 ? (*cf)[k] : kNaN;
@@ -341,7 +325,7 @@ ReportResult write_report(const VesselSpec& spec, const ReportOptions& options) 
   // ---- eigen sweep figures -------------------------------------------------------------
   progress("eigenvalue sweep");
   const double u_hi = std::max(8.0, 1.6 * u_ref);
-  const EigenSweep sweep = eigen_sweep(vessel, 0.05, u_hi, 160);
+  const EigenSweep sweep = eigen_sweep(spec, 0.05, u_hi, 160);
   std::vector<double> cf_curve;
   for (const double u0 : sweep.u0) {
     const auto cf = an::sway_yaw_eigenvalues_closed_form(vessel, u0);
@@ -360,40 +344,42 @@ ReportResult write_report(const VesselSpec& spec, const ReportOptions& options) 
     const auto& in = std::get<IdealizedShipInputs>(spec.inputs);
     StabilityMap map;
     map.vessel_a22_ratio = in.a22_ratio;
-    const int nu = 41, na = 41;
-    const double a_lo = 0.02, a_hi = std::max(0.8, 1.5 * in.a22_ratio);
-    for (int i = 0; i < nu; ++i) map.u0.push_back(0.25 + (u_hi - 0.25) * i / (nu - 1));
-    for (int j = 0; j < na; ++j) map.a22_ratio.push_back(a_lo + (a_hi - a_lo) * j / (na - 1));
-    auto max_real_at = [&](double ratio, double u0) {
-      VesselSpec s = spec;
-      set_parameter(s, "added_mass.a22_ratio", ratio);
-      return an::max_real_eigenvalue(Vessel(s), u0, an::Subsystem::kSwayYaw);
-    };
-    for (int j = 0; j < na; ++j) {
-      VesselSpec s = spec;
-      set_parameter(s, "added_mass.a22_ratio", map.a22_ratio[j]);
-      const Vessel vj(s);
-      for (int i = 0; i < nu; ++i)
-        map.max_real.push_back(an::max_real_eigenvalue(vj, map.u0[i], an::Subsystem::kSwayYaw));
-    }
+    const long nu = 41, na = 41;
+    const double u_lo = 0.25, a_lo = 0.02, a_hi = std::max(0.8, 1.5 * in.a22_ratio);
+    an::SweepOptions so;
+    so.u_min = u_lo;
+    so.u_max = u_hi;
+    so.n_u = nu;
+    so.subsystem = an::Subsystem::kSwayYaw;
+    so.parameters = {an::ParameterAxis{"added_mass.a22_ratio", a_lo, a_hi, na}};
+    // Grid order of sweep.h: the a22/m axis outer, u0 inner = the map's row-major layout.
+    const auto points = an::sweep(spec, so);
+    for (long i = 0; i < nu; ++i) map.u0.push_back(an::grid_value(u_lo, u_hi, nu, i));
+    for (long j = 0; j < na; ++j) map.a22_ratio.push_back(an::grid_value(a_lo, a_hi, na, j));
+    for (const auto& pt : points) map.max_real.push_back(pt.max_real);
     const double m = vessel.mass(), m11 = vessel.mass_matrix()(0, 0);
     const double d22 = vessel.linear_damping()(1, 1), d33 = vessel.linear_damping()(2, 2);
-    for (const double u0 : map.u0) {
+    for (const double u0 : map.u0)
       // eq. (23) at equality: d22 d33 = m11 (a22 − a11) u0²  →  a22/m = a11/m + d22 d33/(m m11 u0²)
       // (d22, d33, m11 do not depend on a22 for the idealized ship).
       map.threshold_closed_form.push_back(in.a11_ratio + d22 * d33 / (m * m11 * u0 * u0));
-      const auto r =
-          root([&](double ratio) { return max_real_at(ratio, u0); }, in.a11_ratio + 1e-9, 50.0);
-      map.threshold_numeric.push_back(r.value_or(kNaN));
+    // The numerical threshold: analysis::critical_speed of the vessel at each a22/m row.
+    json tn = json::array();
+    for (const double ratio : map.a22_ratio) {
+      VesselSpec sj = spec;
+      set_parameter(sj, "added_mass.a22_ratio", ratio);
+      const auto cj = an::critical_speed(Vessel(sj));
+      const double uc = cj.usable() && cj.u_crit ? *cj.u_crit : kNaN;
+      tn.push_back({{"a22_ratio", ratio},
+                    {"u_crit", jnum(uc)},
+                    {"status", std::string(an::to_string(cj.status))}});
+      map.threshold_numeric_u0.push_back(uc >= u_lo && uc <= u_hi ? uc : kNaN);
     }
     J["stability_map"] = {{"u0", map.u0},
                           {"a22_ratio", map.a22_ratio},
                           {"threshold_closed_form", map.threshold_closed_form}};
-    json tn = json::array();
-    for (const double x : map.threshold_numeric) tn.push_back(jnum(x));
     J["stability_map"]["threshold_numeric"] = tn;
-    for (std::size_t i = 0; i < map.u0.size(); ++i)
-      if (map.threshold_numeric[i] > a_hi) map.threshold_numeric[i] = kNaN;  // off the map
+    J["stability_map"]["sweep_points"] = points.size();
     for (auto& x : map.threshold_closed_form)
       if (x > a_hi) x = kNaN;
     figures.push_back(stability_map_figure(map));
@@ -407,69 +393,101 @@ ReportResult write_report(const VesselSpec& spec, const ReportOptions& options) 
   const double r_max_wide =
       0.6 * u_hi /
       (vessel.spec().is_idealized() ? std::get<IdealizedShipInputs>(spec.inputs).length : 100.0);
+  // Pseudo-arclength continuation (analysis::continue_branch) per speed over |r| <= r_max_wide,
+  // then zoomed on the hysteresis loop (3x the largest fold yaw rate) when there are folds.
   double r_max = r_max_wide;
-  Turns turns = turn_branches(vessel, turn_speeds, r_max, 161);
+  auto run_branches = [&](double rm) {
+    std::vector<an::BranchResult> out_b;
+    for (const double u : turn_speeds) out_b.push_back(turn_branch(vessel, u, rm));
+    return out_b;
+  };
+  std::vector<an::BranchResult> branch_results = run_branches(r_max);
   {
-    // Zoom on the hysteresis loop: 3x the largest fold yaw rate, when there are folds.
     double r_fold = 0.0;
-    for (const auto& b : turns.branches)
-      for (const auto& f : b.folds) r_fold = std::max(r_fold, std::abs(f.nu(2)));
+    for (const auto& br : branch_results)
+      for (const auto& f : br.folds) r_fold = std::max(r_fold, std::abs(f.equilibrium.nu(2)));
     if (r_fold > 0 && 3 * r_fold < r_max) {
       r_max = 3 * r_fold;
-      turns = turn_branches(vessel, turn_speeds, r_max, 161);
+      branch_results = run_branches(r_max);
     }
   }
-  for (const auto& p : turns.problems) warn(p);
+  std::vector<TurnBranch> branches;
+  std::vector<PivotCurve> pivots;
   std::string turn_rows, pivot_rows;
   J["steady_turns"] = json::array();
   J["pivot"] = json::array();
-  for (const auto& b : turns.branches) {
+  for (std::size_t k = 0; k < turn_speeds.size(); ++k) {
+    const double u = turn_speeds[k];
+    const an::BranchResult& br = branch_results[k];
+    if (!br.usable()) warn(fmt::format("branch at u = {} m/s: {}", u, br.brief_report()));
+    const TurnBranch& b = branches.emplace_back(to_turn_branch(vessel, u, br));
     json jb;
-    jb["u"] = b.u;
-    jb["points"] = b.points.size();
+    jb["u"] = u;
+    jb["status"] = std::string(an::to_string(br.status));
+    jb["steps"] = br.steps;
+    jb["rejected_steps"] = br.rejected_steps;
+    jb["corrector_iterations"] = br.corrector_iterations;
+    jb["max_residual"] = jnum(br.max_residual);
+    jb["message"] = br.message;
+    jb["points"] = br.points.size();
     jb["r_range"] = {-r_max, r_max};
     int stable = 0;
     for (const auto& e : b.points) stable += e.stability_sway_yaw == an::Stability::kStable;
     jb["stable_points"] = stable;
     jb["folds"] = json::array();
-    for (const auto& f : b.folds)
-      jb["folds"].push_back({{"r", f.nu(2)},
-                             {"v", f.nu(1)},
-                             {"F_r", f.force(2)},
-                             {"F_u", f.force(0)},
-                             {"x_p", jopt(f.pivot_point)}});
+    for (const auto& f : br.folds)
+      jb["folds"].push_back({{"r", f.equilibrium.nu(2)},
+                             {"v", f.equilibrium.nu(1)},
+                             {"F_r", f.equilibrium.force(2)},
+                             {"F_u", f.equilibrium.force(0)},
+                             {"x_p", jopt(f.equilibrium.pivot_point)},
+                             {"s", f.s},
+                             {"tangent_fr", f.tangent_fr},
+                             {"located", f.located},
+                             {"iterations", f.iterations},
+                             {"before", std::string(an::to_string(f.before))},
+                             {"after", std::string(an::to_string(f.after))}});
+    jb["loop_width"] = jopt(br.loop_width);
     // straight-line stability of this speed (r = 0 point)
-    const double straight = an::max_real_eigenvalue(vessel, b.u, an::Subsystem::kSwayYaw);
+    const double straight = an::max_real_eigenvalue(vessel, u, an::Subsystem::kSwayYaw);
     jb["straight_max_real"] = straight;
     std::string folds;
-    for (const auto& f : b.folds)
-      folds += fmt::format("r = {} rad/s at F_r = {} N m<br>", cell(f.nu(2)), cell(f.force(2)));
-    turn_rows +=
-        fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{} / {}</td><td>{}</td></tr>",
-                    cell(b.u), b.u < u_ref ? "below" : "above", cell(straight), stable,
-                    b.points.size(), folds.empty() ? "none (F_r(r) monotone)" : folds);
+    for (const auto& f : br.folds)
+      folds +=
+          fmt::format("r = {} rad/s at F_r = {} N m ({}, {} → {})<br>", cell(f.equilibrium.nu(2)),
+                      cell(f.equilibrium.force(2)), f.located ? "located" : "NOT located",
+                      esc(an::to_string(f.before)), esc(an::to_string(f.after)));
+    turn_rows += fmt::format(
+        "<tr><td>{}</td><td>{}</td><td>{}</td><td>{} / {}</td><td>{}</td><td>{}</td><td>{} "
+        "({} steps)</td></tr>",
+        cell(u), u < u_ref ? "below" : "above", cell(straight), stable, b.points.size(),
+        folds.empty() ? "none (F_r(r) monotone)" : folds, cell(br.loop_width),
+        esc(an::to_string(br.status)), br.steps);
     J["steady_turns"].push_back(jb);
-    // Pivot point at small r: eq. (27) is its r → 0 limit.
+    // Pivot point: the curve x_p(r) for the figure, and the check at small r, where eq. (27)
+    // is the r → 0 limit (analysis::pivot_along_turns with n = 1: r = 1e-6 rad/s).
+    std::string problem;
+    pivots.push_back(pivot_curve(vessel, u, r_max, 80, &problem));
+    if (!problem.empty()) warn(problem);
     const double r_small = 1e-6;
-    const auto st = an::steady_turn(vessel, Current{}, b.u, r_small);
-    const double xp =
-        st.usable() && st.equilibrium.pivot_point ? *st.equilibrium.pivot_point : kNaN;
-    J["pivot"].push_back({{"u", b.u},
+    const auto small = an::pivot_along_turns(vessel, Current{}, u, r_small, 1);
+    const double xp = small.usable() && !small.points.empty() ? small.points[0].x_p : kNaN;
+    J["pivot"].push_back({{"u", u},
                           {"eq27", b.linear_pivot},
                           {"r", r_small},
                           {"steady_turn", jnum(xp)},
-                          {"status", std::string(an::to_string(st.status))}});
+                          {"status", std::string(an::to_string(small.status))}});
     pivot_rows +=
-        fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>", cell(b.u),
+        fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>", cell(u),
                     cell(b.linear_pivot), cell(r_small), cell(xp), rel_diff(b.linear_pivot, xp));
-    check(fmt::format("pivot point x_p at u = {:.3g} m/s, small r", b.u), "eq. (27)",
-          b.linear_pivot, xp, "m", "steady turn at r = 1e-6 rad/s (eq. 27 is the r → 0 limit)");
+    check(fmt::format("pivot point x_p at u = {:.3g} m/s, small r", u), "eq. (27)", b.linear_pivot,
+          xp, "m", "steady turn at r = 1e-6 rad/s (eq. 27 is the r → 0 limit)");
   }
-  figures.push_back(turn_branches_figure(turns.branches, u_ref));
-  figures.push_back(pivot_figure(turns.branches));
+  figures.push_back(turn_branches_figure(branches, u_ref));
+  figures.push_back(pivot_figure(pivots));
   {
     std::string csv = "u,r,v,F_u,F_r,x_p,max_real_sway_yaw,stable_sway_yaw\n";
-    for (const auto& b : turns.branches)
+    for (const auto& b : branches)
       for (const auto& e : b.points)
         csv += fmt::format("{},{},{},{},{},{},{},{}\n", b.u, e.nu(2), e.nu(1), e.force(0),
                            e.force(2), e.pivot_point ? fmt::format("{}", *e.pivot_point) : "nan",
@@ -578,7 +596,7 @@ ReportResult write_report(const VesselSpec& spec, const ReportOptions& options) 
         jt["tuned_u_crit"] = jopt(tuned_u);
         jt["tuned_u_crit_closed_form"] = jopt(an::critical_speed_closed_form(tv));
         figures.push_back(tune_history_figure(tr));
-        figures.push_back(tune_threshold_figure(sweep, eigen_sweep(tv, 0.05, u_hi, 160),
+        figures.push_back(tune_threshold_figure(sweep, eigen_sweep(tr.spec, 0.05, u_hi, 160),
                                                 options.tune_target_u_crit, tuned_u));
       } catch (const InvalidInput& e) {
         warn(std::string("tuned vessel invalid: ") + e.what());
@@ -697,9 +715,10 @@ directionally stable below and unstable above it.</p>
 <table><tr><th>u0 [m/s]</th><th></th><th>eq. (22) [1/s]</th><th>numerical [1/s]</th><th>rel. diff.</th></tr>{eig_rows}</table>
 <p>Critical-speed solver: {crit_report}</p>
 <h2 id="turns">4. Steady turns and folds</h2>
-<p>Steady turns at fixed surge speed (F_v = 0), yaw rate r ∈ [−{rmax}, {rmax}] rad/s. Stability of
+<p>Steady turns at fixed surge speed (F_v = 0) by pseudo-arclength continuation from straight
+motion, yaw rate r ∈ [−{rmax}, {rmax}] rad/s; folds located where dF_r/ds = 0. Stability of
 the sway–yaw system with the surge speed held. Data: <a href="steady_turns.csv">steady_turns.csv</a>.</p>
-<table><tr><th>u [m/s]</th><th>vs u_crit</th><th>straight-line max Re λ [1/s]</th><th>stable points</th><th>folds (r, F_r)</th></tr>{turn_rows}</table>
+<table><tr><th>u [m/s]</th><th>vs u_crit</th><th>straight-line max Re λ [1/s]</th><th>stable points</th><th>folds (r, F_r)</th><th>loop width |ΔF_r| [N m]</th><th>continuation</th></tr>{turn_rows}</table>
 <h2 id="pivot">5. Pivot point</h2>
 <table><tr><th>u [m/s]</th><th>eq. (27) m11 u/d22 [m]</th><th>r [rad/s]</th><th>steady turn −v/r [m]</th><th>rel. diff.</th></tr>{pivot_rows}</table>
 <h2 id="sim">6. Example simulation</h2>{sim_html}

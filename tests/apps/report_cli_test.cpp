@@ -15,6 +15,7 @@
 #include <set>
 
 #include "plots/image_check.h"
+#include "shipstab/analysis/branch.h"
 #include "shipstab/analysis/pivot.h"
 #include "shipstab/analysis/stability.h"
 
@@ -149,7 +150,9 @@ TEST_F(ReportCli, NumbersEqualTheAnalysisApi) {
     ASSERT_TRUE(cf);
     EXPECT_DOUBLE_EQ(e["closed_form"][0].get<double>(), (*cf)[0]);
     EXPECT_DOUBLE_EQ(e["closed_form"][1].get<double>(), (*cf)[1]);
-    EXPECT_DOUBLE_EQ(e["max_real"].get<double>(), an::max_real_eigenvalue(v, u0));
+    // max Re λ from analysis::sweep (2×2 closed-form eigenvalues) vs max_real_eigenvalue.
+    EXPECT_NEAR(e["max_real"].get<double>(), an::max_real_eigenvalue(v, u0),
+                1e-12 * (std::abs((*cf)[0]) + std::abs((*cf)[1])));
     // Eq. (22) gives real eigenvalues; the numerical ones agree to 1e-9 of the spectrum's size
     // (at u_crit λ1 is 0 up to round-off, so a relative test per eigenvalue is meaningless).
     const double scale = std::abs((*cf)[0]) + std::abs((*cf)[1]);
@@ -172,6 +175,9 @@ TEST_F(ReportCli, NumbersEqualTheAnalysisApi) {
     const double expected_rel = d22q * x27 * std::abs(r) / d22;
     EXPECT_NEAR(p["steady_turn"].get<double>(), x27, 2 * expected_rel * x27 + 1e-9 * x27);
     EXPECT_LT(p["steady_turn"].get<double>(), x27);  // moves towards the CG, §4.2
+    const auto fam = an::pivot_along_turns(v, shipstab::Current{}, u, r, 1);
+    ASSERT_TRUE(fam.usable()) << fam.message;
+    EXPECT_DOUBLE_EQ(p["steady_turn"].get<double>(), fam.points[0].x_p);
   }
   // m = L B D ρ = 100 · 10 · 5 · 1000 = 5e6 kg, as the note's §3.1.
   bool mass_seen = false;
@@ -182,11 +188,73 @@ TEST_F(ReportCli, NumbersEqualTheAnalysisApi) {
       EXPECT_EQ(c["computed"].get<double>(), v.mass());
     }
   EXPECT_TRUE(mass_seen);
-  // Folds exist above u_crit only: the straight line is unstable there.
+  // Steady-turn branches: the report's folds and loop widths are those of
+  // analysis::continue_branch at the same options, recomputed here. Folds exist above u_crit
+  // only (the straight line is unstable there) and come in a ±r pair: F_r(r) is odd, so the
+  // folds sit at (±r_f, ∓F_f) and the loop width is 2 F_f.
+  ASSERT_EQ(j["steady_turns"].size(), 4u);
   for (const auto& b : j["steady_turns"]) {
     const double u = b["u"];
-    EXPECT_EQ(b["folds"].size(), u > *crit.u_crit ? 2u : 0u) << "u = " << u;
+    an::BranchOptions o;
+    o.mode = an::BranchMode::kFixedSpeed;
+    o.u = u;
+    o.r_max = b["r_range"][1].get<double>();
+    o.max_step = 0.02;
+    const an::BranchResult br = an::continue_branch(v, shipstab::Current{}, o);
+    ASSERT_TRUE(br.usable()) << br.brief_report();
+    EXPECT_EQ(b["status"], "completed");
+    EXPECT_EQ(b["points"].get<std::size_t>(), br.points.size());
+    ASSERT_EQ(b["folds"].size(), br.folds.size()) << "u = " << u;
+    EXPECT_EQ(br.folds.size(), u > *crit.u_crit ? 2u : 0u) << "u = " << u;
     EXPECT_EQ(b["straight_max_real"].get<double>() > 0, u > *crit.u_crit);
+    for (std::size_t k = 0; k < br.folds.size(); ++k) {
+      const auto& f = b["folds"][k];
+      EXPECT_TRUE(f["located"].get<bool>());
+      EXPECT_DOUBLE_EQ(f["r"].get<double>(), br.folds[k].equilibrium.nu(2));
+      EXPECT_DOUBLE_EQ(f["F_r"].get<double>(), br.folds[k].equilibrium.force(2));
+      // At a fold dF_r/dr = 0: central difference of F_r over steady turns at r_f ± h.
+      const double rf = f["r"], h = 1e-6 * std::abs(rf);
+      const auto plus = an::steady_turn(v, shipstab::Current{}, u, rf + h);
+      const auto minus = an::steady_turn(v, shipstab::Current{}, u, rf - h);
+      ASSERT_TRUE(plus.usable() && minus.usable());
+      const double dfr_dr = (plus.equilibrium.force(2) - minus.equilibrium.force(2)) / (2 * h);
+      const double fr_scale = std::abs(f["F_r"].get<double>()) / std::abs(rf);  // secant slope
+      EXPECT_LT(std::abs(dfr_dr), 1e-4 * fr_scale) << "u = " << u << " r_f = " << rf;
+    }
+    if (br.folds.size() == 2) {
+      ASSERT_TRUE(br.loop_width);
+      EXPECT_DOUBLE_EQ(b["loop_width"].get<double>(), *br.loop_width);
+      EXPECT_NEAR(b["folds"][0]["r"].get<double>(), -b["folds"][1]["r"].get<double>(),
+                  1e-9 * std::abs(b["folds"][0]["r"].get<double>()));
+      EXPECT_NEAR(*br.loop_width, 2 * std::abs(b["folds"][0]["F_r"].get<double>()),
+                  1e-9 * *br.loop_width);
+    } else {
+      EXPECT_TRUE(b["loop_width"].is_null());
+    }
+  }
+  // Stability map: the numerical threshold per a22/m row is analysis::critical_speed of that
+  // vessel, and where it exists it matches eq. (24) u_crit = sqrt(d22 d33 / (m11 (a22 − a11))).
+  {
+    int crossings = 0;
+    for (const auto& t : j["stability_map"]["threshold_numeric"]) {
+      shipstab::VesselSpec s = shipstab::samples::idealized_ship();
+      shipstab::set_parameter(s, "added_mass.a22_ratio", t["a22_ratio"].get<double>());
+      const shipstab::Vessel vs(s);
+      const auto c = an::critical_speed(vs);
+      if (t["u_crit"].is_null()) {
+        EXPECT_FALSE(c.usable() && c.u_crit) << t;
+        continue;
+      }
+      ++crossings;
+      EXPECT_DOUBLE_EQ(t["u_crit"].get<double>(), *c.u_crit);
+      const double m11 = vs.mass_matrix()(0, 0), a11 = vs.added_mass()(0, 0),
+                   a22 = vs.added_mass()(1, 1);
+      const double d22 = vs.linear_damping()(1, 1), d33 = vs.linear_damping()(2, 2);
+      EXPECT_NEAR(t["u_crit"].get<double>(), std::sqrt(d22 * d33 / (m11 * (a22 - a11))),
+                  1e-8 * t["u_crit"].get<double>());
+    }
+    EXPECT_GT(crossings, 20);
+    EXPECT_EQ(j["stability_map"]["sweep_points"].get<int>(), 41 * 41);
   }
   // Tuning: a22 tuned so that u_crit = 3 m/s; check by eq. (24) on the tuned ratio.
   EXPECT_EQ(j["tuning"]["status"], "targets met");
@@ -281,7 +349,7 @@ TEST(ReportCliModes, UnusableOutDirExitsWithOneLineNamingTheFlag) {
   fs::create_directories(base);
   std::ofstream(base / "file") << "x";
   for (const std::string& bad : {(base / "file").string(), (base / "file" / "sub").string(),
-                                std::string("/proc/shipstab_report_test")}) {
+                                 std::string("/proc/shipstab_report_test")}) {
     const CliRun r = run_cli("report --no-plots --out-dir " + bad);
     EXPECT_TRUE(r.code == 1 || r.code == 2) << bad << ": " << r.code;
     EXPECT_EQ(lines(r.err), 1u) << r.err;

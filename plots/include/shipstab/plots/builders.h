@@ -5,6 +5,7 @@
 #include <complex>
 #include <vector>
 
+#include "shipstab/analysis/pivot.h"
 #include "shipstab/analysis/stability.h"
 #include "shipstab/analysis/steady_turn.h"
 #include "shipstab/analysis/tune.h"
@@ -36,8 +37,9 @@ struct StabilityMap {
   std::vector<double> max_real{};   ///< row-major over a22_ratio: [j * u0.size() + i] [1/s]
   /// Eq. (24) solved for a22/m at each u0: a22/m = a11/m + d22 d33 / (m m11 u0²); NaN if none.
   std::vector<double> threshold_closed_form{};
-  /// The numerical threshold a22/m (root of max Re λ in a22/m) per u0 column; NaN if none.
-  std::vector<double> threshold_numeric{};
+  /// The numerical threshold per a22/m row: analysis::critical_speed of that vessel [m/s];
+  /// NaN where there is none or it is off the map.
+  std::vector<double> threshold_numeric_u0{};
   double vessel_a22_ratio{0.0};  ///< the vessel's own a22/m, drawn as a line
 };
 Figure stability_map_figure(const StabilityMap& map);
@@ -53,14 +55,21 @@ struct TurnBranch {
 /// r(F_r) at several speeds below and above u_crit; sway–yaw-stable parts solid, unstable
 /// dashed, folds marked (the hysteresis loop above u_crit).
 Figure turn_branches_figure(const std::vector<TurnBranch>& branches, double u_crit);
+/// Steady-turn pivot points at one surge speed (analysis::pivot_along_turns), ordered by r.
+struct PivotCurve {
+  double u{0.0};                                   ///< [m/s]
+  std::vector<analysis::PivotTurnPoint> points{};  ///< x_p(r), r ≠ 0
+  double linear_pivot{0.0};                        ///< eq. (27): m11 u / d22 [m]
+};
 /// Steady-turn pivot point x_p = −v/r against r at several speeds with eq. (27) dashed.
-Figure pivot_figure(const std::vector<TurnBranch>& branches);
+Figure pivot_figure(const std::vector<PivotCurve>& curves);
 
 /// The note's example: trajectory with y on the abscissa and x on the ordinate (§1.1), equal
 /// axes, start and force steps marked.
 Figure trajectory_figure(const SimulationResult& result, const ForceSchedule& schedule);
 /// Time series of u, u_r, v, v_r, ψ, r, U, U_r, β, β_r, x_p, x_pr (force steps marked).
-/// x_p, x_pr are drawn only where |r| > 1e-4 rad/s and clipped to ±clip_x_p [m].
+/// x_p, x_pr (analysis::pivot_series) are drawn only where |r| > 1e-4 rad/s and clipped to
+/// ±clip_x_p [m].
 Figure time_series_figure(const SimulationResult& result, const Current& current,
                           const ForceSchedule& schedule, double clip_x_p);
 
