@@ -113,7 +113,8 @@ an::BranchResult turn_branch(const Vessel& v, double u, double r_max) {
   o.mode = an::BranchMode::kFixedSpeed;
   o.u = u;
   o.r_max = r_max;
-  o.max_step = 0.02;  // [-] scaled arclength: smooth curves for the figure (default 0.1)
+  o.initial_step = 0.004;  // [-] scaled arclength: smooth curves for the figure
+  o.max_step = 0.004;      // (defaults 0.02, 0.1)
   return an::continue_branch(v, Current{}, o);
 }
 
@@ -121,7 +122,14 @@ TurnBranch to_turn_branch(const Vessel& v, double u, const an::BranchResult& br)
   TurnBranch b;
   b.u = u;
   b.linear_pivot = an::pivot_point_linear(v, u);
-  for (const auto& p : br.points) b.points.push_back(p.equilibrium);
+  // The located folds are inserted into the curve at their arclength, so it passes through them.
+  std::size_t k = 0;
+  for (const auto& p : br.points) {
+    for (; k < br.folds.size() && br.folds[k].s < p.s; ++k)
+      b.points.push_back(br.folds[k].equilibrium);
+    b.points.push_back(p.equilibrium);
+  }
+  for (; k < br.folds.size(); ++k) b.points.push_back(br.folds[k].equilibrium);
   for (const auto& f : br.folds) b.folds.push_back(f.equilibrium);
   return b;
 }

@@ -199,7 +199,8 @@ TEST_F(ReportCli, NumbersEqualTheAnalysisApi) {
     o.mode = an::BranchMode::kFixedSpeed;
     o.u = u;
     o.r_max = b["r_range"][1].get<double>();
-    o.max_step = 0.02;
+    o.initial_step = 0.004;  // as the report
+    o.max_step = 0.004;
     const an::BranchResult br = an::continue_branch(v, shipstab::Current{}, o);
     ASSERT_TRUE(br.usable()) << br.brief_report();
     EXPECT_EQ(b["status"], "completed");
@@ -289,22 +290,22 @@ TEST_F(ReportCli, PageLoadsAllImagesInChromium) {
       profile.string());
   const std::string url = "file://" + fs::absolute(*dir_ / "index.html").string();
   const fs::path dom = *dir_ / "dom.txt", shot = *dir_ / "screenshot.png";
-  const std::string cmd1 = fmt::format(
-      "timeout 60 /usr/bin/chromium {} --dump-dom --virtual-time-budget=5000 '{}' >{} 2>/dev/null",
-      flags, url, dom.string());
-  ASSERT_EQ(std::system(cmd1.c_str()), 0);
+  // One Chromium run dumps the DOM after the load handler and takes the screenshot; 1 s of
+  // virtual time is ample for local files (the page's onload sets data-images).
+  const std::string cmd = fmt::format(
+      "timeout 60 /usr/bin/chromium {} --dump-dom --screenshot={} --virtual-time-budget=1000 "
+      "'{}' >{} 2>/dev/null",
+      flags, shot.string(), url, dom.string());
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
   const std::string d = read_all(dom);
   EXPECT_NE(d.find("data-images=\"all-loaded\""), std::string::npos)
       << d.substr(0, std::min<std::size_t>(d.size(), 400));
   EXPECT_NE(d.find("data-image-count=\"9\""), std::string::npos);
-  const std::string cmd2 = fmt::format(
-      "timeout 60 /usr/bin/chromium {} --screenshot={} '{}' "
-      ">/dev/null 2>&1",
-      flags, shot.string(), url);
-  ASSERT_EQ(std::system(cmd2.c_str()), 0);
   const auto png = png_info(shot);
   EXPECT_TRUE(png.signature_ok);
   EXPECT_EQ(png.width, 1280u);
+  EXPECT_EQ(png.height, 4000u);
+  EXPECT_GT(png.bytes, 100000u);  // a blank 1280×4000 page compresses to a few KiB
   fs::remove_all(profile);
 }
 
