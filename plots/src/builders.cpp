@@ -22,6 +22,28 @@ Series line(std::string title, Style style = Style::kSolid, int color = 0) {
 std::string g(double v) {
   return fmt::format("{:.4g}", v);
 }
+
+// A panel "max Re λ against u0" with one curve per (title, sweep, style, colour).
+struct MaxRealCurve {
+  std::string title;
+  const EigenSweep* sweep;
+  Style style;
+  int color;
+};
+Panel max_real_panel(std::string title, const std::vector<MaxRealCurve>& curves) {
+  Panel p;
+  p.title = std::move(title);
+  p.x_label = "u0 [m/s]";
+  p.y_label = "max Re λ [1/s]";
+  for (const auto& c : curves) {
+    Series s = line(c.title, c.style, c.color);
+    s.x = c.sweep->u0;
+    s.y = c.sweep->max_real;
+    p.series.push_back(std::move(s));
+  }
+  p.legend_position = "top left";
+  return p;
+}
 }  // namespace
 
 Figure eigenvalue_locus_figure(const EigenSweep& sweep,
@@ -81,14 +103,8 @@ Figure max_real_figure(const EigenSweep& sweep, const std::vector<double>& close
   f.caption =
       "max Re λ(u0): negative = directionally stable, positive = unstable. The critical speed "
       "u_crit is where it crosses zero; eq. (24) and the numerical root are marked.";
-  Panel p;
-  p.title = "max Re λ against u0";
-  p.x_label = "u0 [m/s]";
-  p.y_label = "max Re λ [1/s]";
-  Series num = line("max Re λ, numerical eigenvalues", Style::kSolid, 1);
-  num.x = sweep.u0;
-  num.y = sweep.max_real;
-  p.series.push_back(std::move(num));
+  Panel p = max_real_panel("max Re λ against u0",
+                           {{"max Re λ, numerical eigenvalues", &sweep, Style::kSolid, 1}});
   if (!closed_form.empty()) {
     Series cf = line("λ1 of eq. (22), closed form", Style::kDashed, 2);
     cf.x = sweep.u0;
@@ -108,7 +124,6 @@ Figure max_real_figure(const EigenSweep& sweep, const std::vector<double>& close
   if (critical.u_crit)
     p.markers.push_back(
         {*critical.u_crit, 0.0, fmt::format("numerical u_crit = {} m/s", g(*critical.u_crit))});
-  p.legend_position = "top left";
   f.panels.push_back(std::move(p));
   return f;
 }
@@ -439,23 +454,13 @@ Figure tune_threshold_figure(const EigenSweep& before, const EigenSweep& after,
   f.caption =
       "Largest real sway–yaw eigenvalue against u0 for the vessel before and after tuning; "
       "the target critical speed and the tuned vessel's numerical u_crit are marked.";
-  Panel p;
-  p.title = "max Re λ(u0) before and after tuning";
-  p.x_label = "u0 [m/s]";
-  p.y_label = "max Re λ [1/s]";
-  Series b = line("before tuning", Style::kDashed, 8);
-  b.x = before.u0;
-  b.y = before.max_real;
-  Series a = line("after tuning", Style::kSolid, 2);
-  a.x = after.u0;
-  a.y = after.max_real;
-  p.series.push_back(std::move(b));
-  p.series.push_back(std::move(a));
+  Panel p = max_real_panel(
+      "max Re λ(u0) before and after tuning",
+      {{"before tuning", &before, Style::kDashed, 8}, {"after tuning", &after, Style::kSolid, 2}});
   p.vertical_lines.push_back({target_u_crit, fmt::format("target {} m/s", g(target_u_crit)), true});
   if (tuned_u_crit)
     p.markers.push_back(
         {*tuned_u_crit, 0.0, fmt::format("tuned u_crit = {} m/s", g(*tuned_u_crit))});
-  p.legend_position = "top left";
   f.panels.push_back(std::move(p));
   return f;
 }
