@@ -1,6 +1,7 @@
 #include "cli_common.h"
 
 #include <fmt/format.h>
+#include <stdlib.h>
 #include <unistd.h>
 
 #include <charconv>
@@ -45,8 +46,13 @@ void check_output_path(const std::string& out, std::string_view flag) {
   const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
   if (!fs::is_directory(dir, ec))
     throw UsageError(fmt::format("{} '{}': folder '{}' does not exist", flag, out, dir.string()));
-  if (::access(dir.c_str(), W_OK) != 0)
+  // access(W_OK) says yes to root everywhere (even /proc): create and remove a probe file.
+  std::string probe = (dir / ".shipstab-write-test.XXXXXX").string();
+  const int fd = ::mkstemp(probe.data());
+  if (fd < 0)
     throw UsageError(fmt::format("{} '{}': folder '{}' is not writable", flag, out, dir.string()));
+  ::close(fd);
+  ::unlink(probe.c_str());
 }
 
 void write_output(const OutputOptions& options, std::string_view content) {

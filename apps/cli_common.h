@@ -18,7 +18,7 @@ namespace shipstab::cli {
 /// A bad flag or flag value: exit status 2. The message names the flag.
 class UsageError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit UsageError(std::string_view what) : std::runtime_error(one_line(what)) {}
 };
 
 /// --vessel FILE and --set KEY=VALUE (repeatable), common to every verb.

@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
       "shipstab"};
   app.require_subcommand(1, 1);
   app.failure_message([](const CLI::App*, const CLI::Error& e) {
-    return fmt::format("shipstab: error: {} (see --help)\n", e.what());
+    return fmt::format("shipstab: error: {} (see --help)\n", shipstab::one_line(e.what()));
   });
   cli::register_simulate(app);
   cli::register_linearize(app);
@@ -29,6 +29,17 @@ int main(int argc, char** argv) {
   cli::register_tune(app);
   cli::register_report(app);
   try {
+    // An unknown verb is named (CLI11 alone would only say that a subcommand is required).
+    if (argc > 1 && argv[1][0] != '-') {
+      std::string verbs;
+      bool known = false;
+      for (const auto* sub : app.get_subcommands({})) {
+        known = known || sub->check_name(argv[1]);
+        verbs += (verbs.empty() ? "" : ", ") + sub->get_name();
+      }
+      if (!known)
+        throw cli::UsageError(fmt::format("unknown verb '{}' (verbs: {})", argv[1], verbs));
+    }
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);

@@ -106,18 +106,32 @@ void run(const SimulateOptions& o) {
     scenario.input.force.steps.clear();
   }
   if (o.given("--current")) scenario.input.current = parse_current(o.current, "--current");
-  if (o.given("--duration")) scenario.options.duration = o.duration;
-  if (o.given("--dt")) scenario.options.dt = o.dt;
-  if (o.given("--output-interval")) scenario.options.output_interval = o.output_interval;
-  if (o.given("--abs-tol")) scenario.options.abs_tol = o.abs_tol;
-  if (o.given("--rel-tol")) scenario.options.rel_tol = o.rel_tol;
-  if (o.given("--max-steps")) scenario.options.max_steps = o.max_steps;
+  // Each numeric flag is checked on its own, so the message names it.
+  auto take = [&](const char* flag, double value, double& field) {
+    if (!o.given(flag)) return;
+    check_positive(value, flag);
+    field = value;
+  };
+  take("--duration", o.duration, scenario.options.duration);
+  take("--dt", o.dt, scenario.options.dt);
+  take("--output-interval", o.output_interval, scenario.options.output_interval);
+  take("--abs-tol", o.abs_tol, scenario.options.abs_tol);
+  take("--rel-tol", o.rel_tol, scenario.options.rel_tol);
+  if (o.given("--max-steps")) {
+    if (o.max_steps <= 0)
+      throw UsageError(fmt::format("--max-steps must be > 0, got {}", o.max_steps));
+    scenario.options.max_steps = o.max_steps;
+  }
+  if (o.given("--output-interval") && scenario.options.output_interval > scenario.options.duration)
+    throw UsageError(fmt::format("--output-interval {} must not exceed the duration {} s",
+                                 num(scenario.options.output_interval),
+                                 num(scenario.options.duration)));
   if (o.given("--integrator"))
     scenario.options.integrator = o.integrator == "rk4" ? Integrator::kRk4 : Integrator::kAdaptive;
   std::string why;
   if (!scenario.options.is_valid(&why)) {
-    // Name the flag if the user gave it, else the scenario file.
-    throw UsageError(fmt::format("{}: {}", o.scenario.empty() ? "simulate" : o.scenario, why));
+    // The flags were checked one by one above; what remains comes from the scenario file.
+    throw InvalidInput(fmt::format("{}: {}", o.scenario.empty() ? "simulate" : o.scenario, why));
   }
 
   const Vessel vessel(spec);

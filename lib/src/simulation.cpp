@@ -59,6 +59,9 @@ bool SimulationOptions::is_valid(std::string* why) const {
     return fail(fmt::format("duration must be > 0, got {}", duration));
   if (!std::isfinite(output_interval) || output_interval <= 0.0)
     return fail(fmt::format("output interval must be > 0, got {}", output_interval));
+  if (output_interval > duration)
+    return fail(fmt::format("output interval {} s must not exceed the duration {} s",
+                            output_interval, duration));
   if (!std::isfinite(dt) || dt <= 0.0) return fail(fmt::format("dt must be > 0, got {}", dt));
   if (!std::isfinite(abs_tol) || abs_tol <= 0.0)
     return fail(fmt::format("absolute tolerance must be > 0, got {}", abs_tol));

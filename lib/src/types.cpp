@@ -6,6 +6,25 @@
 
 namespace shipstab {
 
+std::string one_line(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    const auto uc = static_cast<unsigned char>(c);
+    if (c == '\n')
+      out += "\\n";
+    else if (c == '\r')
+      out += "\\r";
+    else if (c == '\t')
+      out += ' ';
+    else if (uc < 0x20 || uc == 0x7f)
+      out += fmt::format("\\x{:02x}", uc);
+    else
+      out += c;
+  }
+  return out;
+}
+
 void require_finite(double value, const std::string& what) {
   if (!std::isfinite(value))
     throw InvalidInput(fmt::format("{} must be finite, got {}", what, value));

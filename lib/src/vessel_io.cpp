@@ -102,26 +102,6 @@ constexpr double kMinLength = 1e-3;                          // [m]
 constexpr double kMaxLength = 1e5;                           // [m]
 constexpr double kMaxMass = 1e12;                            // [kg]
 
-/// Keeps a message on one line: control characters (a quoted TOML key may hold "\n") escaped.
-std::string one_line(std::string_view text) {
-  std::string out;
-  out.reserve(text.size());
-  for (const char c : text) {
-    const auto uc = static_cast<unsigned char>(c);
-    if (c == '\n')
-      out += "\\n";
-    else if (c == '\r')
-      out += "\\r";
-    else if (c == '\t')
-      out += ' ';
-    else if (uc < 0x20 || uc == 0x7f)
-      out += fmt::format("\\x{:02x}", uc);
-    else
-      out += c;
-  }
-  return out;
-}
-
 std::size_t line_of(const toml::node& node) {
   const auto line = node.source().begin.line;
   return line == 0 ? 1 : static_cast<std::size_t>(line);

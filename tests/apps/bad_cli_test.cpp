@@ -40,9 +40,9 @@ const BadCase kCases[] = {
   {"SimulateCurrentLength", "simulate", "--current 1", 2, "--current"},
   {"SimulateCurrentNegative", "simulate", "--current -1,0", 2, "--current"},
   {"SimulateDurationWord", "simulate", "--duration abc", 2, "--duration"},
-  {"SimulateDurationNegative", "simulate", "--duration -1", 2, "duration"},
-  {"SimulateDtZero", "simulate", "--dt 0", 2, "dt"},
-  {"SimulateOutputIntervalZero", "simulate", "--output-interval 0", 2, "output_interval"},
+  {"SimulateDurationNegative", "simulate", "--duration -1", 2, "--duration"},
+  {"SimulateDtZero", "simulate", "--dt 0", 2, "--dt"},
+  {"SimulateOutputIntervalZero", "simulate", "--output-interval 0", 2, "--output-interval"},
   {"SimulateIntegratorUnknown", "simulate", "--integrator euler", 2, "--integrator"},
   {"SimulateSetUnknownKey", "simulate", "--set nope=1", 1, "nope"},
   {"SimulateSetNoValue", "simulate", "--set length", 1, "--set"},
@@ -56,33 +56,39 @@ const BadCase kCases[] = {
   {"SimulateOutProc", "simulate", "--duration 1 --out /proc/x.csv", 2, "--out", false},
   {"SimulateOutDirectory", "simulate", "--duration 1 --out /tmp", 2, "--out", false},
   // linearize
-  {"LinearizeVelocityLength", "linearize", "--velocity 1,2", 2, "--velocity"},
-  {"LinearizeSetUnknown", "linearize", "--set nope=1", 1, "nope"},
-  {"LinearizeOutMissingFolder", "linearize", "--out /nonexistent/x.csv", 2, "--out", false},
+  {"LinearizeSpeedVector", "linearize", "--u 1,2", 2, "--u"},
+  {"LinearizeForceLength", "linearize", "--u 3 --force 1,2", 2, "--force"},
+  {"LinearizeSetUnknown", "linearize", "--u 3 --set nope=1", 1, "nope"},
+  {"LinearizeOutMissingFolder", "linearize", "--u 3 --out /nonexistent/x.csv", 2, "--out", false},
   // sweep
-  {"SweepReversedRange", "sweep", "--u-min 5 --u-max 1", 2, "--u-min"},
-  {"SweepUnknownParam", "sweep", "--param nope", 1, "nope"},
-  {"SweepWordNumber", "sweep", "--u-max abc", 2, "--u-max"},
-  {"SweepOutProc", "sweep", "--out /proc/x.csv", 2, "--out", false},
+  {"SweepReversedRange", "sweep", "--u-min 5 --u-max 1 --n 10", 2, "--u-min"},
+  {"SweepTooFewPoints", "sweep", "--u-min 1 --u-max 5 --n 1", 2, "--n"},
+  {"SweepBadShard", "sweep", "--u-min 1 --u-max 5 --n 10 --shard 3/2", 2, "--shard"},
+  {"SweepUnknownParam", "sweep", "--u-min 1 --u-max 5 --n 10 --param nope --from 0 --to 1 --n-param 3", 2, "nope"},
+  {"SweepWordNumber", "sweep", "--u-min 1 --u-max abc --n 10", 2, "--u-max"},
+  {"SweepOutProc", "sweep", "--u-min 1 --u-max 5 --n 10 --out /proc/x.csv", 2, "--out", false},
   // critical-speed
   {"CriticalSpeedReversedRange", "critical-speed", "--u-min 5 --u-max 1", 2, "--u-min"},
   {"CriticalSpeedSetNan", "critical-speed", "--set added_mass.a22_ratio=nan", 1, "a22_ratio"},
   {"CriticalSpeedOutMissingFolder", "critical-speed", "--out /nonexistent/x.csv", 2, "--out", false},
   // turn
   {"TurnWordNumber", "turn", "--u abc", 2, "--u"},
-  {"TurnSetUnknown", "turn", "--set nope=1", 1, "nope"},
-  {"TurnOutProc", "turn", "--out /proc/x.csv", 2, "--out", false},
+  {"TurnSetUnknown", "turn", "--u 5 --r 0.01 --set nope=1", 1, "nope"},
+  {"TurnBothForms", "turn", "--u 5 --r 0.01 --force 1,0,0", 2, "--force"},
+  {"TurnOutProc", "turn", "--u 5 --r 0.01 --out /proc/x.csv", 2, "--out", false},
   // branch
-  {"BranchSetUnknown", "branch", "--set nope=1", 1, "nope"},
-  {"BranchOutMissingFolder", "branch", "--out /nonexistent/x.csv", 2, "--out", false},
+  {"BranchSetUnknown", "branch", "--u 6 --set nope=1", 1, "nope"},
+  {"BranchOutMissingFolder", "branch", "--u 6 --out /nonexistent/x.csv", 2, "--out", false},
   // pivot
-  {"PivotSetUnknown", "pivot", "--set nope=1", 1, "nope"},
-  {"PivotOutProc", "pivot", "--out /proc/x.csv", 2, "--out", false},
+  {"PivotSetUnknown", "pivot", "--u 6 --set nope=1", 1, "nope"},
+  {"PivotOutProc", "pivot", "--u 6 --out /proc/x.csv", 2, "--out", false},
   // tune
-  {"TuneSetUnknown", "tune", "--set nope=1", 1, "nope"},
-  {"TuneOutMissingFolder", "tune", "--out /nonexistent/x.toml", 2, "--out", false},
+  {"TuneSetUnknown", "tune", "--target-critical-speed 3 --free a22 --set nope=1", 1, "nope"},
+  {"TuneUnknownFree", "tune", "--target-critical-speed 3 --free a99", 2, "a99"},
+  {"TuneOutMissingFolder", "tune", "--target-critical-speed 3 --free a22 --out /nonexistent/x.toml", 2, "--out", false},
   // report
-  {"ReportSetUnknown", "report", "--set nope=1", 1, "nope"},
+  {"ReportSetUnknown", "report", "--no-plots --out-dir /tmp/shipstab_bad_cli_report --set nope=1", 1, "nope", false},
+  {"ReportOutDirUnwritable", "report", "--no-plots --out-dir /proc/shipstab", 1, "--out-dir", false},
 };
 // clang-format on
 

@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace shipstab {
 
@@ -22,18 +23,23 @@ using Mat3 = Eigen::Matrix3d;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 using Mat6 = Eigen::Matrix<double, 6, 6>;
 
+/// Keeps a message on one line: newlines and other control characters are escaped ("\\n",
+/// "\\x01"), tabs become spaces. Used by the exception types below, so that user text quoted
+/// in a message (a key, a value, a file name) can never break the one-line error contract.
+std::string one_line(std::string_view text);
+
 /// Thrown for user input that is invalid (bad file, bad key, non-physical parameter).
 /// The message is one line and names the file:line:key, the flag, or the parameter at fault.
 class InvalidInput : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit InvalidInput(std::string_view what) : std::runtime_error(one_line(what)) {}
 };
 
 /// Thrown when a numerical routine fails (no convergence, non-finite state, step underflow)
-/// in a context where a summary cannot be returned instead.
+/// in a context where a summary cannot be returned instead. One line, like InvalidInput.
 class NumericalFailure : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit NumericalFailure(std::string_view what) : std::runtime_error(one_line(what)) {}
 };
 
 /// Throws InvalidInput(what + " must be finite, got <value>") unless std::isfinite(value).
