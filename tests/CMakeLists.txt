@@ -39,3 +39,10 @@ add_test(NAME install.consumer
                  -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK=${PROJECT_BINARY_DIR}/consumer-test
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 set_tests_properties(install.consumer PROPERTIES LABELS install TIMEOUT 300)
+
+if(SHIPSTAB_BUILD_APPS)
+  add_test(NAME apps.cluster_scripts_merge_equals_single_run
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/cluster_scripts_test.sh ${PROJECT_SOURCE_DIR}
+                   $<TARGET_FILE:shipstab>)
+  set_tests_properties(apps.cluster_scripts_merge_equals_single_run PROPERTIES LABELS apps)
+endif()
