@@ -13,7 +13,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <thread>
 
@@ -272,13 +271,23 @@ std::string sh_quote(const std::string& text) {
 }
 
 // An error line of gnuplot's stderr: "line N: ..." that is not a warning, or "error" anywhere.
+bool has_line_location(const std::string& text) {  // "line [0-9]+:" somewhere in text
+  for (std::size_t at = text.find("line "); at != std::string::npos;
+       at = text.find("line ", at + 1)) {
+    std::size_t k = at + 5;
+    const std::size_t digits = k;
+    while (k < text.size() && std::isdigit(static_cast<unsigned char>(text[k]))) ++k;
+    if (k > digits && k < text.size() && text[k] == ':') return true;
+  }
+  return false;
+}
+
 bool is_error_line(const std::string& line) {
-  static const std::regex located("line [0-9]+:");
   std::string lower = line;
   std::transform(lower.begin(), lower.end(), lower.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   if (lower.find("error") != std::string::npos) return true;
-  return std::regex_search(lower, located) && lower.find("warning") == std::string::npos;
+  return has_line_location(lower) && lower.find("warning") == std::string::npos;
 }
 
 // The last error line of the log, trimmed; empty if there is none.
