@@ -14,6 +14,7 @@
 #include <sstream>
 #include <string>
 
+#include "cli_runner.h"
 #include "shipstab/analysis/stability.h"
 #include "shipstab/vessel_io.h"
 
@@ -22,41 +23,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int code{-1};
-  std::string out, err;
-};
+using test::CliRun;
+using test::slurp;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-class TuneCli : public ::testing::Test {
+class TuneCli : public test::CliTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("shipstab_tune_cli_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  CliRun run(const std::string& args) const {
-    const fs::path o = dir_ / "stdout.txt", e = dir_ / "stderr.txt";
-    const std::string cmd = std::string("cd '") + dir_.string() + "' && '" SHIPSTAB_CLI "' tune " +
-                            args + " >'" + o.string() + "' 2>'" + e.string() + "'";
-    const int status = std::system(cmd.c_str());
-    CliRun r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(o);
-    r.err = slurp(e);
-    return r;
-  }
-  fs::path dir_;
+  TuneCli() : CliTest("tune ") {}
 };
 
 // Eq. (24) for the idealized ship of the note (L = 100 m) solved for a22:

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <string>
 
+#include "cli_runner.h"
 #include "shipstab/analysis/branch.h"
 #include "shipstab/analysis/pivot.h"
 #include "shipstab/analysis/steady_turn.h"
@@ -21,44 +22,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int code{-1};
-  std::string out, err;
-};
+using test::CliRun;
+using test::slurp;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-class TurnCli : public ::testing::Test {
+class TurnCli : public test::CliTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("shipstab_turn_cli_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  CliRun run(const std::string& args) const {
-    const fs::path o = dir_ / "stdout.txt", e = dir_ / "stderr.txt";
-    const std::string cmd = "cd '" + dir_.string() + "' && '" SHIPSTAB_CLI "' " + args + " >'" +
-                            o.string() + "' 2>'" + e.string() + "'";
-    const int status = std::system(cmd.c_str());
-    CliRun r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(o);
-    r.err = slurp(e);
-    return r;
-  }
-  static int lines(const std::string& s) {
-    return static_cast<int>(std::count(s.begin(), s.end(), '\n'));
-  }
-  fs::path dir_;
+  TurnCli() : CliTest("") {}
 };
 
 TEST_F(TurnCli, TurnJsonEqualsApi) {
