@@ -66,16 +66,16 @@ void BM_SweepThreads(benchmark::State& state) {
   run_speed_sweep(state, Subsystem::kVelocity, static_cast<unsigned>(state.range(1)));
 }
 BENCHMARK(BM_SweepThreads)
-    ->Args({1 << 17, 1})
-    ->Args({1 << 17, 2})
+    ->Args({1 << 19, 1})
+    ->Args({1 << 19, 2})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
 void BM_StabilityMapThreads(benchmark::State& state) {
   const VesselSpec spec = samples::idealized_ship();
   SweepOptions opt;
-  opt.n_u = 512;
-  opt.parameters = {ParameterAxis{"a22", 0.1, 0.6, 256}};
+  opt.n_u = 1024;
+  opt.parameters = {ParameterAxis{"a22", 0.1, 0.6, 512}};
   opt.subsystem = Subsystem::kVelocity;
   opt.threads = static_cast<unsigned>(state.range(0));
   long points = 0;

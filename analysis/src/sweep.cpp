@@ -6,11 +6,14 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <exception>
 #include <iterator>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <thread>
 
@@ -185,31 +188,86 @@ SweepSummary run_sweep(const VesselSpec& base, const SweepOptions& options, cons
   summary.threads = threads;
   const long span = summary.end_index - summary.first_index;
   const long n_chunks = (span + options.chunk_points - 1) / options.chunk_points;
-  std::vector<SweepChunk> batch(threads);
-  std::vector<std::exception_ptr> errors(threads);
-  auto work = [&](unsigned slot, long chunk_no) {
-    try {
-      const long first = summary.first_index + chunk_no * options.chunk_points;
-      const long last = std::min(summary.end_index, first + options.chunk_points);
-      compute_chunk(base, base_vessel, grid, first, last, batch[slot]);
-      if (formatter) formatter(batch[slot]);
-    } catch (...) {
-      errors[slot] = std::current_exception();
-    }
+  auto compute = [&](long chunk_no, SweepChunk& chunk) {
+    const long first = summary.first_index + chunk_no * options.chunk_points;
+    const long last = std::min(summary.end_index, first + options.chunk_points);
+    compute_chunk(base, base_vessel, grid, first, last, chunk);
+    if (formatter) formatter(chunk);
   };
-  for (long c0 = 0; c0 < n_chunks; c0 += threads) {
-    const unsigned in_batch = static_cast<unsigned>(std::min<long>(threads, n_chunks - c0));
-    std::vector<std::thread> pool;
-    pool.reserve(in_batch);
-    for (unsigned s = 1; s < in_batch; ++s) pool.emplace_back(work, s, c0 + s);
-    work(0, c0);  // the caller's thread takes the first chunk
-    for (auto& t : pool) t.join();
-    for (unsigned s = 0; s < in_batch; ++s) {
-      if (errors[s]) std::rethrow_exception(errors[s]);  // first failure in grid order
-      if (sink) sink(batch[s]);
-      summary.points += static_cast<long>(batch[s].points.size());
-      ++summary.chunks;
+  auto deliver = [&](const SweepChunk& chunk) {
+    if (sink) sink(chunk);
+    summary.points += static_cast<long>(chunk.points.size());
+    ++summary.chunks;
+  };
+  if (threads == 1 || n_chunks <= 1) {
+    SweepChunk chunk;
+    for (long c = 0; c < n_chunks; ++c) {
+      compute(c, chunk);
+      deliver(chunk);
     }
+  } else {
+    // Persistent workers claim chunks from an atomic counter and fill a ring of 2 × threads
+    // slots; the caller delivers them in grid order as they complete. Workers never wait for
+    // each other, only for a free slot, so both cores stay busy while the sink writes.
+    const long window = 2L * threads;
+    std::vector<SweepChunk> ring(static_cast<std::size_t>(window));
+    std::vector<long> ready(static_cast<std::size_t>(window), -1);  // chunk number held, or −1
+    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(window));
+    std::mutex mutex;
+    std::condition_variable cv_ready, cv_free;
+    std::atomic<long> next{0};
+    long consumed = 0;  // chunks delivered (guarded by mutex)
+    bool abort = false;
+    auto worker = [&] {
+      for (long c = next.fetch_add(1); c < n_chunks; c = next.fetch_add(1)) {
+        const auto slot = static_cast<std::size_t>(c % window);
+        {
+          std::unique_lock lock(mutex);
+          cv_free.wait(lock, [&] { return abort || c < consumed + window; });
+          if (abort) return;
+        }
+        std::exception_ptr error;
+        try {
+          compute(c, ring[slot]);
+        } catch (...) {
+          error = std::current_exception();
+        }
+        {
+          std::lock_guard lock(mutex);
+          errors[slot] = error;
+          ready[slot] = c;
+        }
+        cv_ready.notify_all();
+      }
+    };
+    std::vector<std::thread> pool;
+    pool.reserve(threads);
+    for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);
+    std::exception_ptr failure;
+    for (long c = 0; c < n_chunks && !failure; ++c) {
+      const auto slot = static_cast<std::size_t>(c % window);
+      {
+        std::unique_lock lock(mutex);
+        cv_ready.wait(lock, [&] { return ready[slot] == c; });
+        failure = errors[slot];  // the first failure in grid order
+      }
+      if (!failure) {
+        try {
+          deliver(ring[slot]);
+        } catch (...) {
+          failure = std::current_exception();
+        }
+      }
+      {
+        std::lock_guard lock(mutex);
+        ready[slot] = -1;
+        consumed = c + 1;
+        if (failure) abort = true;
+      }
+      cv_free.notify_all();
+    }
+    for (auto& t : pool) t.join();
+    if (failure) std::rethrow_exception(failure);
   }
   summary.status = SolverStatus::kConverged;
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
