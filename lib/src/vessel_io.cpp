@@ -381,7 +381,9 @@ std::string toml_float(double value) {
   return s;
 }
 
-std::string toml_string(std::string_view text) {
+}  // namespace
+
+std::string quoted_string(std::string_view text) {
   std::string out = "\"";
   for (const char c : text) {
     const auto uc = static_cast<unsigned char>(c);
@@ -411,6 +413,8 @@ std::string toml_string(std::string_view text) {
   out += '"';
   return out;
 }
+
+namespace {
 
 // ─── scenario helpers ───────────────────────────────────────────────────────────────────────
 
@@ -540,8 +544,8 @@ VesselSpec load_vessel(const std::filesystem::path& file) {
 std::string vessel_to_toml(const VesselSpec& spec) {
   std::string out;
   out += "# shipstab vessel file (format: lib/src/vessel_io.cpp; keys as for --set)\n";
-  out += fmt::format("name = {}\n", toml_string(spec.name));
-  out += fmt::format("source = {}\n", toml_string(spec.source));
+  out += fmt::format("name = {}\n", quoted_string(spec.name));
+  out += fmt::format("source = {}\n", quoted_string(spec.source));
   out += fmt::format("form = \"{}\"\n", spec.is_idealized() ? "idealized" : "general");
   out += fmt::format("drag_law = \"{}\"\n", to_string(spec.drag_law));
   const auto* in = std::get_if<IdealizedShipInputs>(&spec.inputs);

@@ -35,6 +35,9 @@ struct Scenario {
 Scenario parse_scenario(std::string_view toml_text, const std::string& origin);
 Scenario load_scenario(const std::filesystem::path& file);
 
+/// A double-quoted string with \" \\ \n \t \r and \uXXXX escapes: valid in both TOML and JSON.
+std::string quoted_string(std::string_view text);
+
 /// Writes `content` to `file` atomically: a temporary file in the same folder, then rename.
 /// Throws InvalidInput("cannot write FILE: reason") if the folder is not writable.
 void write_file_atomically(const std::filesystem::path& file, std::string_view content);
