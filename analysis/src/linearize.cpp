@@ -22,44 +22,6 @@ namespace shipstab::analysis {
 
 namespace {
 
-// ∂(C(ν)ν)/∂ν for the momentum h = Mν.
-Mat3 coriolis_force_jacobian(const Mat3& mass, const Vec3& nu) {
-  const Vec3 h = mass * nu;
-  const double u = nu(0), v = nu(1), r = nu(2);
-  Mat3 j;
-  j.row(0) = -r * mass.row(1);
-  j.row(1) = r * mass.row(0);
-  j.row(2) = u * mass.row(1) - v * mass.row(0);
-  j(0, 2) -= h(1);
-  j(1, 2) += h(0);
-  j(2, 0) += h(1);
-  j(2, 1) -= h(0);
-  return j;
-}
-
-// ∂(D(x) x)/∂x at the relative velocity x = ν_r.
-Mat3 damping_force_jacobian(const Vessel& vessel, const Vec3& x) {
-  const Vec3& q = vessel.quadratic_damping();
-  const Vec3& c = vessel.cubic_damping();
-  Mat3 j = vessel.linear_damping();
-  for (int i = 0; i < 3; ++i) j(i, i) += 3.0 * c(i) * x(i) * x(i);
-  if (vessel.drag_law() == DragLaw::kIsotropic) {
-    const double speed_r = std::hypot(x(0), x(1));
-    if (speed_r > 0.0) {
-      const double uu = x(0) * x(0) / speed_r, vv = x(1) * x(1) / speed_r;
-      const double uv = x(0) * x(1) / speed_r;
-      j(0, 0) += q(0) * (speed_r + uu);
-      j(0, 1) += q(0) * uv;
-      j(1, 0) += q(1) * uv;
-      j(1, 1) += q(1) * (speed_r + vv);
-    }
-    j(2, 2) += 2.0 * q(2) * std::abs(x(2));
-  } else {
-    for (int i = 0; i < 3; ++i) j(i, i) += 2.0 * q(i) * std::abs(x(i));
-  }
-  return j;
-}
-
 struct Pieces {
   Vec3 nu_r;
   Vec3 w;  // ∂ν_c/∂ψ = ν̇_c / r
@@ -79,12 +41,6 @@ Pieces pieces(const Vessel& vessel, const Current& current, const OperatingPoint
   return p;
 }
 
-Mat3 velocity_jacobian_from(const Vessel& vessel, const OperatingPoint& op, const Pieces& p) {
-  Mat3 rhs = -p.j_damp - coriolis_force_jacobian(vessel.rigid_body_mass(), op.nu) - p.j_ca;
-  rhs.col(2) += vessel.added_mass() * p.w;  // ∂(M_A ν̇_c)/∂r
-  return vessel.mass_matrix_inverse() * rhs;
-}
-
 void check_point(const Current& current, const OperatingPoint& op) {
   require_finite(op.p, "operating point pose p");
   require_finite(op.nu, "operating point velocity nu");
@@ -96,7 +52,7 @@ void check_point(const Current& current, const OperatingPoint& op) {
 }  // namespace
 
 Mat3 velocity_jacobian(const Vessel& vessel, const Current& current, const OperatingPoint& op) {
-  return velocity_jacobian_from(vessel, op, pieces(vessel, current, op));
+  return shipstab::velocity_jacobian(vessel, current, op.p(2), op.nu);
 }
 
 LinearModel3 linearize_velocity_taylor(const Vessel& vessel, const Current& current,
@@ -124,7 +80,7 @@ LinearModel6 linearize_full_taylor(const Vessel& vessel, const Current& current,
   // ∂rhs/∂ψ = −J_D (−w) − J_CA (−w) + M_A (−r ν_c).
   const Vec3 d_rhs_d_psi = (p.j_damp + p.j_ca) * p.w - r * (vessel.added_mass() * p.nu_c);
   m.A.block<3, 1>(3, 2) = vessel.mass_matrix_inverse() * d_rhs_d_psi;
-  m.A.block<3, 3>(3, 3) = velocity_jacobian_from(vessel, op, p);
+  m.A.block<3, 3>(3, 3) = shipstab::velocity_jacobian(vessel, current, psi, op.nu);
   m.B.setZero();
   m.B.block<3, 3>(3, 0) = vessel.mass_matrix_inverse();
   const StateDerivative f = dynamics(vessel, current, op.p, op.nu, op.force);

@@ -34,12 +34,6 @@ void require_no_current(const Current& current) {
         current.speed));
 }
 
-// C(nu) nu for the momentum h = mass nu: [−r h_v, r h_u, u h_v − v h_u].
-Vec3 coriolis_force(const Mat3& mass, const Vec3& nu) {
-  const Vec3 h = mass * nu;
-  return {-nu(2) * h(1), nu(2) * h(0), nu(0) * h(1) - nu(1) * h(0)};
-}
-
 Mat3 jacobian(const Vessel& vessel, const Vec3& nu, const Vec3& force) {
   OperatingPoint op;
   op.nu = nu;

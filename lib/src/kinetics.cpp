@@ -47,13 +47,56 @@ Vec3 damping_force(const Vessel& vessel, const Vec3& nu_r) {
          nonlinear_damping_diagonal(vessel, nu_r).cwiseProduct(nu_r);
 }
 
-namespace {
-// C(nu) nu for the momentum h = M nu, without forming the matrix: [−r h_v, r h_u, u h_v − v h_u].
 Vec3 coriolis_force(const Mat3& mass, const Vec3& nu) {
   const Vec3 h = mass * nu;
   return {-nu(2) * h(1), nu(2) * h(0), nu(0) * h(1) - nu(1) * h(0)};
 }
-}  // namespace
+
+Mat3 coriolis_force_jacobian(const Mat3& mass, const Vec3& nu) {
+  const Vec3 h = mass * nu;
+  const double u = nu(0), v = nu(1), r = nu(2);
+  Mat3 j;
+  j.row(0) = -r * mass.row(1);
+  j.row(1) = r * mass.row(0);
+  j.row(2) = u * mass.row(1) - v * mass.row(0);
+  j(0, 2) -= h(1);
+  j(1, 2) += h(0);
+  j(2, 0) += h(1);
+  j(2, 1) -= h(0);
+  return j;
+}
+
+Mat3 damping_force_jacobian(const Vessel& vessel, const Vec3& x) {
+  const Vec3& q = vessel.quadratic_damping();
+  const Vec3& c = vessel.cubic_damping();
+  Mat3 j = vessel.linear_damping();
+  for (int i = 0; i < 3; ++i) j(i, i) += 3.0 * c(i) * x(i) * x(i);
+  if (vessel.drag_law() == DragLaw::kIsotropic) {
+    const double speed_r = std::hypot(x(0), x(1));
+    if (speed_r > 0.0) {
+      const double uu = x(0) * x(0) / speed_r, vv = x(1) * x(1) / speed_r;
+      const double uv = x(0) * x(1) / speed_r;
+      j(0, 0) += q(0) * (speed_r + uu);
+      j(0, 1) += q(0) * uv;
+      j(1, 0) += q(1) * uv;
+      j(1, 1) += q(1) * (speed_r + vv);
+    }
+    j(2, 2) += 2.0 * q(2) * std::abs(x(2));
+  } else {
+    for (int i = 0; i < 3; ++i) j(i, i) += 2.0 * q(i) * std::abs(x(i));
+  }
+  return j;
+}
+
+Mat3 velocity_jacobian(const Vessel& vessel, const Current& current, double psi, const Vec3& nu) {
+  const Vec3 nu_r = nu - current_velocity(current, psi);
+  const Vec3 w = current_acceleration(current, psi, 1.0);
+  Mat3 rhs = -damping_force_jacobian(vessel, nu_r) -
+             coriolis_force_jacobian(vessel.rigid_body_mass(), nu) -
+             coriolis_force_jacobian(vessel.added_mass(), nu_r);
+  rhs.col(2) += vessel.added_mass() * w;  // ∂(M_A ν̇_c)/∂r
+  return vessel.mass_matrix_inverse() * rhs;
+}
 
 Vec3 acceleration(const Vessel& vessel, const Current& current, double psi, const Vec3& nu,
                   const Vec3& force) {

@@ -7,6 +7,11 @@
 #include <charconv>
 #include <cmath>
 #include <functional>
+#include <limits>
+
+#include "shipstab/kinetics.h"
+#include "shipstab/model/model_base.h"
+#include "shipstab/vessel_io.h"
 
 namespace shipstab {
 
@@ -314,5 +319,223 @@ VesselSpec coupled_ship() {
 }
 
 }  // namespace samples
+
+}  // namespace shipstab
+
+// ---- Vessel as a Model ---------------------------------------------------------------------
+
+namespace shipstab {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+ParameterInfo positive(std::string key, std::string unit, std::string description,
+                       std::vector<std::string> aliases = {}) {
+  ParameterInfo p;
+  p.key = std::move(key);
+  p.unit = std::move(unit);
+  p.lower = 0.0;
+  p.lower_open = true;
+  p.description = std::move(description);
+  p.aliases = std::move(aliases);
+  return p;
+}
+ParameterInfo non_negative(std::string key, std::string unit, std::string description,
+                           std::vector<std::string> aliases = {}) {
+  ParameterInfo p =
+      positive(std::move(key), std::move(unit), std::move(description), std::move(aliases));
+  p.lower_open = false;
+  return p;
+}
+ParameterInfo any_real(std::string key, std::string unit, std::string description,
+                       std::vector<std::string> aliases = {}) {
+  ParameterInfo p =
+      positive(std::move(key), std::move(unit), std::move(description), std::move(aliases));
+  p.lower = -kInf;
+  p.lower_open = false;
+  return p;
+}
+
+// Tuning bounds of an added-mass ratio: [0, 2] as the tune verb has always used.
+ParameterInfo ratio(std::string key, std::string description, std::vector<std::string> aliases) {
+  ParameterInfo p = non_negative(std::move(key), "-", std::move(description), std::move(aliases));
+  p.tune_lower = 0.0;
+  p.tune_upper = 2.0;
+  return p;
+}
+
+const ParameterTable& idealized_table() {
+  static const ParameterTable table({
+      positive("length", "m", "ship length L", {"L"}),
+      positive("breadth_ratio", "-", "B/L"),
+      positive("draft_ratio", "-", "D/L"),
+      positive("density", "kg/m^3", "water density rho"),
+      positive("inertia_radius_ratio", "-", "yaw radius of gyration l_r/L"),
+      ratio("added_mass.a11_ratio", "a11/m", {"a11"}),
+      ratio("added_mass.a22_ratio", "a22/m", {"a22"}),
+      non_negative("damping.cdx", "-", "surge drag coefficient C_dx"),
+      non_negative("damping.cdy", "-", "sway drag coefficient C_dy"),
+      non_negative("damping.u_ref", "m/s", "u_0 of eq. (12)"),
+      non_negative("damping.v_ref", "m/s", "v_0 of eq. (12)"),
+      non_negative("damping.r_ref", "rad/s", "r_0 of eq. (12)"),
+      ratio("added_mass.a33_ratio", "a33/(m l_r^2); absent: a22/m", {"a33"}),
+  });
+  return table;
+}
+
+const ParameterTable& general_table() {
+  auto coupling = [](std::string key, std::string unit, std::string d, std::string alias) {
+    return any_real(std::move(key), std::move(unit), std::move(d), {std::move(alias)});
+  };
+  static const ParameterTable table({
+      positive("rigid_body.mass", "kg", "m"),
+      positive("rigid_body.iz", "kg m^2", "I_z about the body origin, > m x_g^2"),
+      any_real("rigid_body.xg", "m", "x_g, CG forward of the origin", {"xg"}),
+      non_negative("added_mass.a11", "kg", "-X_udot", {"a11"}),
+      coupling("added_mass.a12", "kg", "M_A(1,2)", "a12"),
+      coupling("added_mass.a13", "kg m", "M_A(1,3)", "a13"),
+      non_negative("added_mass.a22", "kg", "-Y_vdot", {"a22"}),
+      coupling("added_mass.a23", "kg m", "-Y_rdot = -N_vdot", "a23"),
+      non_negative("added_mass.a33", "kg m^2", "-N_rdot", {"a33"}),
+      non_negative("damping.d11", "N s/m", "-X_u"),
+      any_real("damping.d12", "N s/m", "D_l(1,2)"),
+      any_real("damping.d13", "N s", "D_l(1,3)"),
+      any_real("damping.d21", "N s/m", "D_l(2,1)"),
+      non_negative("damping.d22", "N s/m", "-Y_v"),
+      any_real("damping.d23", "N s", "-Y_r"),
+      any_real("damping.d31", "N s", "D_l(3,1)"),
+      any_real("damping.d32", "N s", "-N_v"),
+      non_negative("damping.d33", "N m s", "-N_r"),
+      non_negative("damping.d11q", "kg/m", "quadratic surge drag"),
+      non_negative("damping.d22q", "kg/m", "quadratic sway drag"),
+      non_negative("damping.d33q", "kg m^2", "quadratic yaw drag"),
+      non_negative("damping.d11c", "kg s/m^2", "cubic surge drag"),
+      non_negative("damping.d22c", "kg s/m^2", "cubic sway drag"),
+      non_negative("damping.d33c", "kg m^2 s", "cubic yaw drag"),
+  });
+  return table;
+}
+
+}  // namespace
+
+std::string_view Vessel::form() const {
+  return spec_.is_idealized() ? "idealized" : "general";
+}
+
+double Vessel::length() const {
+  if (const auto* in = std::get_if<IdealizedShipInputs>(&spec_.inputs)) return in->length;
+  return 4.0 * std::sqrt(m_rb_(2, 2) / m_rb_(0, 0));
+}
+
+std::span<const InputInfo> Vessel::inputs() const {
+  return external_force_inputs();
+}
+
+namespace {
+// τ = F − D(ν_r)ν_r − C_RB(ν)ν − C_A(ν_r)ν_r for any scalar (AutoDiff oracle of the analytic
+// Jacobians); the double path is kinetics.cpp.
+template <class T>
+Eigen::Matrix<T, 3, 1> vessel_force_t(const Vessel& v, const Eigen::Matrix<T, 3, 1>& nu,
+                                      const Eigen::Matrix<T, 3, 1>& nu_r,
+                                      const Eigen::Matrix<T, 3, 1>& f) {
+  using V3 = Eigen::Matrix<T, 3, 1>;
+  auto coriolis = [](const Mat3& m, const V3& x) {
+    const V3 h = m.cast<T>() * x;
+    return V3(-x(2) * h(1), x(2) * h(0), x(0) * h(1) - x(1) * h(0));
+  };
+  const Vec3& q = v.quadratic_damping();
+  const Vec3& c = v.cubic_damping();
+  V3 d_nl;
+  if (v.drag_law() == DragLaw::kIsotropic) {
+    const T speed_r = guarded_hypot(nu_r(0), nu_r(1));
+    d_nl << q(0) * speed_r, q(1) * speed_r, q(2) * guarded_abs(nu_r(2));
+  } else {
+    for (int i = 0; i < 3; ++i) d_nl(i) = q(i) * guarded_abs(nu_r(i));
+  }
+  for (int i = 0; i < 3; ++i) d_nl(i) += c(i) * nu_r(i) * nu_r(i);
+  const V3 damping = v.linear_damping().cast<T>() * nu_r + d_nl.cwiseProduct(nu_r);
+  return f - damping - coriolis(v.rigid_body_mass(), nu) - coriolis(v.added_mass(), nu_r);
+}
+}  // namespace
+
+Vec3 Vessel::force(const Vec3& nu, const Vec3& nu_r, const InputVec& input) const {
+  return input.tail<3>() - damping_force(*this, nu_r) - coriolis_force(m_rb_, nu) -
+         coriolis_force(m_a_, nu_r);
+}
+
+ForceJacobians Vessel::force_jacobians(const Vec3& nu, const Vec3& nu_r, const InputVec& input,
+                                       int /*side*/) const {
+  ForceJacobians j;
+  j.d_nu = -coriolis_force_jacobian(m_rb_, nu);
+  j.d_nu_r = -damping_force_jacobian(*this, nu_r) - coriolis_force_jacobian(m_a_, nu_r);
+  j.d_input.setZero(3, input.size());
+  j.d_input.rightCols<3>().setIdentity();
+  return j;
+}
+
+ForceJacobians Vessel::autodiff_force_jacobians(const Vec3& nu, const Vec3& nu_r,
+                                                const InputVec& input) const {
+  return shipstab::autodiff_force_jacobians<3>(
+      [this](const auto& a, const auto& b, const auto& f, int) {
+        return vessel_force_t(*this, a, b, f);
+      },
+      nu, nu_r, input, +1);
+}
+
+Vec3 Vessel::acceleration(const Current& current, double psi, const Vec3& nu,
+                          const InputVec& input) const {
+  return shipstab::acceleration(*this, current, psi, nu, input.tail<3>());
+}
+
+Mat3 Vessel::velocity_jacobian(const Current& current, double psi, const Vec3& nu,
+                               const InputVec& /*input*/, int /*side*/) const {
+  return shipstab::velocity_jacobian(*this, current, psi, nu);
+}
+
+const ParameterTable& Vessel::parameters() const {
+  return spec_.is_idealized() ? idealized_table() : general_table();
+}
+
+double Vessel::get(std::string_view key) const {
+  return get_parameter(spec_, parameters().at(key).key);
+}
+
+std::unique_ptr<Model> Vessel::with(std::string_view key, double value) const {
+  VesselSpec spec = spec_;
+  set_parameter(spec, parameters().at(key).key, value);
+  return std::make_unique<Vessel>(std::move(spec));
+}
+
+std::unique_ptr<Model> Vessel::with_text(std::string_view key, std::string_view value) const {
+  VesselSpec spec = spec_;
+  const ParameterInfo* info = parameters().find(key);
+  set_parameter_text(spec, info ? std::string_view(info->key) : key, value);
+  return std::make_unique<Vessel>(std::move(spec));
+}
+
+std::unique_ptr<Model> Vessel::clone() const {
+  return std::make_unique<Vessel>(*this);
+}
+
+std::string Vessel::to_toml() const {
+  return vessel_to_toml(spec_);
+}
+
+TrimRequest Vessel::straight_trim_request(double u) const {
+  TrimRequest request;
+  request.u = u;
+  request.r = 0.0;
+  request.free_inputs = {"F_u", "F_r"};
+  request.input = default_input();
+  request.nu_guess = Vec3(u, 0.0, 0.0);
+  return request;
+}
+
+std::optional<std::pair<Vec3, InputVec>> Vessel::straight_trim_closed_form(double u) const {
+  const Vec3 nu(u, 0.0, 0.0);
+  const Vec3 f = damping_force(*this, nu) + coriolis_force(m_rb_, nu) + coriolis_force(m_a_, nu);
+  return std::make_pair(nu, input_with_force(f));
+}
 
 }  // namespace shipstab

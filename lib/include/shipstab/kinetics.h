@@ -25,6 +25,23 @@ Mat3 damping_matrix(const Vessel& vessel, const Vec3& nu_r);
 /// D(nu_r) nu_r.
 Vec3 damping_force(const Vessel& vessel, const Vec3& nu_r);
 
+/// C(nu) nu for the momentum h = mass nu, without forming the matrix:
+/// [−r h_v, r h_u, u h_v − v h_u] (eq. 16 and 18 in the skew-symmetric momentum form).
+Vec3 coriolis_force(const Mat3& mass, const Vec3& nu);
+/// ∂(C(nu) nu)/∂nu for the momentum h = mass nu (mass symmetric):
+///   row u: −r M_v· − h_v e_rᵀ;  row v: r M_u· + h_u e_rᵀ;  row r: u M_v· − v M_u· + h_v e_uᵀ − h_u
+///   e_vᵀ.
+Mat3 coriolis_force_jacobian(const Mat3& mass, const Vec3& nu);
+/// ∂(D(x) x)/∂x at the relative velocity x = nu_r:
+///   componentwise: d/dx (q |x| x) = 2 q |x|;  cubic: d/dx (c x² x) = 3 c x²;
+///   isotropic (U = |(x_u, x_v)|): ∂(U x_u)/∂x_u = U + x_u²/U, ∂(U x_u)/∂x_v = x_u x_v / U (and
+///   symmetric for x_v); every U-term tends to 0 as U → 0 (|x_u²/U| ≤ U), so 0 is used at U = 0.
+Mat3 damping_force_jacobian(const Vessel& vessel, const Vec3& nu_r);
+/// The analytic ∂nu_dot/∂nu of eq. (9) at heading psi (current included); with
+/// w = ∂nu_c/∂ψ = U_c [sin a, −cos a, 0]ᵀ (a = β_c − ψ), nu_c_dot = w r:
+///   M⁻¹ (−∂(D nu_r)/∂nu_r − ∂(C_RB nu)/∂nu − ∂(C_A nu_r)/∂nu_r + M_A w e_rᵀ).
+Mat3 velocity_jacobian(const Vessel& vessel, const Current& current, double psi, const Vec3& nu);
+
 /// nu_dot of eq. (9) at heading psi (the current depends on it), body velocity nu and force.
 Vec3 acceleration(const Vessel& vessel, const Current& current, double psi, const Vec3& nu,
                   const Vec3& force);

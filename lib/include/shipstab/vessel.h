@@ -9,6 +9,7 @@
 #include <variant>
 #include <vector>
 
+#include "shipstab/model/model.h"
 #include "shipstab/types.h"
 
 namespace shipstab {
@@ -111,8 +112,11 @@ struct IdealizedShipDerived {
 IdealizedShipDerived derive(const IdealizedShipInputs& in);
 
 /// The constant model: matrices built once from a validated spec, passed as `const Vessel&`
-/// to the free functions of kinetics.h and analysis/.
-class Vessel {
+/// to the free functions of kinetics.h and analysis/. As a Model its inputs are the generalized
+/// force (F_u, F_v, F_r) alone, exactly as the technical note has it, and its force is
+///   τ = F − D(ν_r)ν_r − C_RB(ν)ν − C_A(ν_r)ν_r      with K = M_A (CurrentForm::kAddedMass).
+/// Its Jacobians are hand-derived (the fast path; AutoDiff is the test oracle).
+class Vessel final : public Model {
  public:
   /// Validates and builds. Throws InvalidInput naming the parameter if the spec is not
   /// physical: non-finite numbers, m ≤ 0, I_z ≤ 0, negative diagonal added mass or damping,
@@ -122,15 +126,50 @@ class Vessel {
   Vessel();
 
   const VesselSpec& spec() const { return spec_; }
-  const Mat3& rigid_body_mass() const { return m_rb_; }  ///< M_RB
-  const Mat3& added_mass() const { return m_a_; }        ///< M_A
-  const Mat3& mass_matrix() const { return m_; }         ///< M = M_RB + M_A
-  const Mat3& mass_matrix_inverse() const { return m_inv_; }
+  const Mat3& rigid_body_mass() const { return m_rb_; }    ///< M_RB
+  const Mat3& added_mass() const { return m_a_; }          ///< M_A
+  const Mat3& mass_matrix() const override { return m_; }  ///< M = M_RB + M_A
+  const Mat3& mass_matrix_inverse() const override { return m_inv_; }
   const Mat3& linear_damping() const { return d_l_; }  ///< D_l
   const Vec3& quadratic_damping() const { return d_q_; }
   const Vec3& cubic_damping() const { return d_c_; }
   DragLaw drag_law() const { return spec_.drag_law; }
   double mass() const { return m_rb_(0, 0); }
+
+  // ---- Model -------------------------------------------------------------------------------
+  std::string_view form() const override;
+  const std::string& name() const override { return spec_.name; }
+  const std::string& source() const override { return spec_.source; }
+  /// L of the idealized ship; for a general vessel 4 √(I_z/m) (a yaw radius of gyration of L/4).
+  double length() const override;
+  std::span<const InputInfo> inputs() const override;
+  CurrentForm current_form() const override { return CurrentForm::kAddedMass; }
+  const Mat3& current_inertia() const override { return m_a_; }
+  Vec3 force(const Vec3& nu, const Vec3& nu_r, const InputVec& input) const override;
+  /// Hand-derived (kinetics.h: coriolis_force_jacobian, damping_force_jacobian).
+  ForceJacobians force_jacobians(const Vec3& nu, const Vec3& nu_r, const InputVec& input,
+                                 int side = +1) const override;
+  /// The same by AutoDiff of the templated force (test oracle and benchmark).
+  ForceJacobians autodiff_force_jacobians(const Vec3& nu, const Vec3& nu_r,
+                                          const InputVec& input) const;
+  /// eq. (9) as kinetics.h computes it (bit for bit the same numbers as acceleration()).
+  Vec3 acceleration(const Current& current, double psi, const Vec3& nu,
+                    const InputVec& input) const override;
+  /// The analytic Jacobian of kinetics.h (velocity_jacobian).
+  Mat3 velocity_jacobian(const Current& current, double psi, const Vec3& nu, const InputVec& input,
+                         int side = +1) const override;
+  const ParameterTable& parameters() const override;
+  double get(std::string_view key) const override;
+  std::unique_ptr<Model> with(std::string_view key, double value) const override;
+  std::unique_ptr<Model> with_text(std::string_view key, std::string_view value) const override;
+  std::unique_ptr<Model> clone() const override;
+  std::string to_toml() const override;
+  /// Straight motion at u: r = 0, v, F_u and F_r free (F_v = 0).
+  TrimRequest straight_trim_request(double u) const override;
+  /// ν = (u, 0, 0) held by the force that balances it, F = D(ν)ν + C(ν)ν (no sway or yaw
+  /// needed for any vessel of this form at r = 0 unless D_l couples surge into sway or yaw, in
+  /// which case F_v, F_r hold it — the straight motion of the technical note).
+  std::optional<std::pair<Vec3, InputVec>> straight_trim_closed_form(double u) const override;
 
  private:
   VesselSpec spec_;

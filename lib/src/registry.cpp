@@ -1,0 +1,62 @@
+#include "shipstab/model/registry.h"
+
+#include <fmt/format.h>
+
+#include "forms.h"
+#include "shipstab/vessel_io.h"
+
+namespace shipstab {
+
+namespace {
+
+// Each new form adds one row (its parser lives in lib/src/models/<form>.cpp).
+constexpr forms::FormEntry kForms[] = {
+    {"idealized", "the idealized ship of Marley (2020): every parameter follows from L", nullptr},
+    {"general", "3-DOF matrix model (Fossen 2011 §6, Treiber 2021): M_RB, M_A, D_l, drag", nullptr},
+};
+
+constexpr FormInfo kFormInfo[] = {
+    {kForms[0].form, kForms[0].description},
+    {kForms[1].form, kForms[1].description},
+};
+
+}  // namespace
+
+std::span<const FormInfo> model_forms() {
+  return kFormInfo;
+}
+
+std::unique_ptr<Model> parse_model(std::string_view toml_text, const std::string& origin) {
+  const toml_util::Reporter rep(origin);
+  const toml::table file = toml_util::parse_toml(rep, toml_text);
+  std::string form;
+  if (const auto* node = file.get("form")) form = toml_util::string_of(rep, *node, "form");
+  for (const auto& entry : kForms) {
+    if (entry.form != form || entry.parse == nullptr) continue;
+    return entry.parse(file, rep);
+  }
+  // The matrix vessel's loader reports a missing or unknown form itself.
+  return std::make_unique<Vessel>(parse_vessel(toml_text, origin));
+}
+
+std::unique_ptr<Model> load_model(const std::filesystem::path& file) {
+  return parse_model(toml_util::read_text_file(file), file.string());
+}
+
+std::unique_ptr<Model> apply_model_override(const Model& model, std::string_view assignment) {
+  if (const auto* vessel = dynamic_cast<const Vessel*>(&model)) {
+    VesselSpec spec = vessel->spec();
+    apply_override(spec, assignment);  // its messages name the key and the valid keys
+    return std::make_unique<Vessel>(std::move(spec));
+  }
+  const auto eq = assignment.find('=');
+  if (eq == std::string_view::npos || eq == 0)
+    throw InvalidInput(fmt::format("--set '{}': expected KEY=VALUE", assignment));
+  try {
+    return model.with_text(assignment.substr(0, eq), assignment.substr(eq + 1));
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(fmt::format("--set '{}': {}", assignment, e.what()));
+  }
+}
+
+}  // namespace shipstab
