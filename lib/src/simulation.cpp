@@ -10,7 +10,28 @@
 namespace shipstab {
 
 namespace odeint = boost::numeric::odeint;
-using State = std::array<double, 6>;  // [x, y, ψ, u, v, r]
+using State6 = std::array<double, 6>;  // [x, y, ψ, u, v, r] (matrix vessel, no actuators)
+using State8 = std::array<double, 8>;  // [x, y, ψ, u, v, r, δ, n]
+
+double InputSchedule::at(double t) const {
+  double v = initial;
+  for (const auto& s : steps) {
+    if (s.t > t) break;
+    v = s.value;
+  }
+  return v;
+}
+
+void InputSchedule::validate(std::string_view what) const {
+  require_finite(initial, fmt::format("initial {}", what));
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    require_finite(steps[k].t, fmt::format("{} step {} time", what, k + 1));
+    require_finite(steps[k].value, fmt::format("{} step {} value", what, k + 1));
+    if (k > 0 && steps[k].t <= steps[k - 1].t)
+      throw InvalidInput(fmt::format("{} step {} time {} must be after step {} time {}", what,
+                                     k + 1, steps[k].t, k, steps[k - 1].t));
+  }
+}
 
 Vec3 ForceSchedule::at(double t) const {
   Vec3 f = initial;
@@ -84,11 +105,33 @@ std::string SimulationResult::brief_report() const {
 
 namespace {
 
-struct System {
+// The classic RK4 step exactly as odeint's runge_kutta4 takes it (same operations in the same
+// order, so the numbers are bit for bit those of odeint; tested), without its generic algebra.
+template <class System, class State>
+void rk4_do_step(const System& f, State& x, double t, double h) {
+  constexpr std::size_t n = std::tuple_size_v<State>;
+  State k1, k2, k3, k4, tmp;
+  f(x, k1, t);
+  const double h2 = h * 0.5;
+  for (std::size_t i = 0; i < n; ++i) tmp[i] = 1.0 * x[i] + h2 * k1[i];
+  f(tmp, k2, t + h2);
+  for (std::size_t i = 0; i < n; ++i) tmp[i] = 1.0 * x[i] + h2 * k2[i];
+  f(tmp, k3, t + h2);
+  const double h1 = h * 1.0;
+  for (std::size_t i = 0; i < n; ++i) tmp[i] = 1.0 * x[i] + h1 * k3[i];
+  f(tmp, k4, t + h);
+  const double b1 = h * (1.0 / 6.0), b2 = h * (1.0 / 3.0), b3 = h * (1.0 / 3.0),
+               b4 = h * (1.0 / 6.0);
+  for (std::size_t i = 0; i < n; ++i)
+    x[i] = 1.0 * x[i] + b1 * k1[i] + b2 * k2[i] + b3 * k3[i] + b4 * k4[i];
+}
+
+// The matrix vessel of the note: eq. (9) through kinetics.h, no actuator states.
+struct VesselSystem {
   const Vessel* vessel;
   const Current* current;
   Vec3 force;
-  void operator()(const State& x, State& dxdt, double /*t*/) const {
+  void operator()(const State6& x, State6& dxdt, double /*t*/) const {
     const Vec3 p(x[0], x[1], x[2]);
     const Vec3 nu(x[3], x[4], x[5]);
     const StateDerivative d = dynamics(*vessel, *current, p, nu, force);
@@ -96,12 +139,47 @@ struct System {
   }
 };
 
+// Actuator commands and modes of one integration segment.
+struct Actuation {
+  int i_delta{-1}, i_n{-1};           // input indices (−1: the model has no such input)
+  double delta_cmd{0.0}, n_cmd{0.0};  // saturated commands
+  double rudder_lag{0.0}, rudder_rate{0.0};
+  double ramp{0.0};  // T = 0: signed rudder rate until the command is reached (0 after)
+  double propeller_lag{0.0};
+};
+
+// Any model: (*) of model.h plus the actuator states.
+struct ModelSystem {
+  const Model* model;
+  const Current* current;
+  Vec3 force;
+  InputVec base;
+  Actuation act;
+  void operator()(const State8& x, State8& dxdt, double /*t*/) const {
+    InputVec in = base;
+    if (act.i_delta >= 0) in(act.i_delta) = x[6];
+    if (act.i_n >= 0) in(act.i_n) = x[7];
+    in.tail<3>() = force;
+    const ModelDerivative d =
+        model_dynamics(*model, *current, Vec3(x[0], x[1], x[2]), Vec3(x[3], x[4], x[5]), in);
+    dxdt[0] = d.p_dot(0);
+    dxdt[1] = d.p_dot(1);
+    dxdt[2] = d.p_dot(2);
+    dxdt[3] = d.nu_dot(0);
+    dxdt[4] = d.nu_dot(1);
+    dxdt[5] = d.nu_dot(2);
+    if (act.rudder_lag > 0.0)
+      dxdt[6] =
+          std::clamp((act.delta_cmd - x[6]) / act.rudder_lag, -act.rudder_rate, act.rudder_rate);
+    else
+      dxdt[6] = act.ramp;
+    dxdt[7] = act.propeller_lag > 0.0 ? (act.n_cmd - x[7]) / act.propeller_lag : 0.0;
+  }
+};
+
+template <class State>
 bool finite(const State& x) {
   return std::all_of(x.begin(), x.end(), [](double v) { return std::isfinite(v); });
-}
-
-Sample make_sample(double t, const State& x, const Vec3& force) {
-  return Sample{t, Vec3(x[0], x[1], wrap_angle(x[2])), Vec3(x[3], x[4], x[5]), force};
 }
 
 // Output times 0, Δ, 2Δ, ... and the duration itself.
@@ -117,19 +195,209 @@ std::vector<double> output_times(const SimulationOptions& o) {
   return times;
 }
 
-}  // namespace
-
-void rk4_step(const Vessel& vessel, const Current& current, const Vec3& force, double dt, Vec3& p,
-              Vec3& nu) {
-  static thread_local odeint::runge_kutta4<State> stepper;
-  State x{p(0), p(1), p(2), nu(0), nu(1), nu(2)};
-  stepper.do_step(System{&vessel, &current, force}, x, 0.0, dt);
-  p << x[0], x[1], x[2];
-  nu << x[3], x[4], x[5];
+double time_tol(double t) {
+  return 1e-9 * std::max(1.0, std::abs(t));
 }
 
-SimulationResult simulate(const Vessel& vessel, const SimulationInput& input,
-                          const SimulationOptions& options) {
+// Commands and limits of the whole run.
+struct Commands {
+  const SimulationInput* input;
+  std::optional<RudderActuator> rudder;
+  std::optional<PropellerActuator> propeller;
+  double n_default{0.0};
+  double delta_cmd(double t) const {
+    if (!input->rudder || !rudder) return 0.0;
+    return std::clamp(input->rudder->at(t), -rudder->max_angle, rudder->max_angle);
+  }
+  double n_cmd(double t) const {
+    if (!propeller) return 0.0;
+    const double c = input->propeller ? input->propeller->at(t) : n_default;
+    return std::clamp(c, propeller->min_n, propeller->max_n);
+  }
+};
+
+// The integration loop shared by both state layouts. `Traits` supplies the system of a segment,
+// the sample of a state, and the actuator bookkeeping at segment starts.
+template <class State, class Traits>
+class Runner {
+ public:
+  Runner(const SimulationOptions& options, Traits traits, std::vector<double> bounds)
+      : o_(options),
+        traits_(std::move(traits)),
+        bounds_(std::move(bounds)),
+        times_(output_times(options)) {
+    result_.samples.reserve(times_.size());
+  }
+
+  SimulationResult run(State x) {
+    double t_a = 0.0;
+    std::size_t next_bound = 1;
+    while (t_a < o_.duration - time_tol(o_.duration)) {
+      while (next_bound < bounds_.size() && bounds_[next_bound] <= t_a + time_tol(t_a))
+        ++next_bound;
+      double t_b = next_bound < bounds_.size() ? bounds_[next_bound] : o_.duration;
+      t_b = std::min(t_b, traits_.begin_segment(t_a, x, t_b));
+      const auto system = traits_.system(t_a);
+      const bool ok = o_.integrator == Integrator::kRk4 ? rk4_segment(system, x, t_a, t_b)
+                                                        : adaptive_segment(system, x, t_a, t_b);
+      if (!ok) return result_;
+      traits_.end_segment(t_b, x);
+      t_a = t_b;
+    }
+    emit_reached(o_.duration, x);
+    result_.final_time = o_.duration;
+    return result_;
+  }
+
+ private:
+  bool fail(SimulationStatus status, std::string message, double t) {
+    result_.status = status;
+    result_.message = std::move(message);
+    result_.final_time = t;
+    return false;
+  }
+
+  // Emits every output sample whose time has been reached by the state x at time t.
+  void emit_reached(double t, const State& state) {
+    while (next_out_ < times_.size() && times_[next_out_] <= t + time_tol(t)) {
+      result_.samples.push_back(traits_.sample(times_[next_out_], state));
+      ++next_out_;
+    }
+  }
+
+  template <class System>
+  bool rk4_segment(const System& system, State& x, double t_a, double t_b) {
+    double t = t_a;
+    emit_reached(t, x);
+    // March between consecutive event times (outputs and the segment end) in equal steps no
+    // longer than dt, so every output sample lies on the integration grid.
+    while (t < t_b - time_tol(t_b)) {
+      const double t_event = std::min(t_b, next_out_ < times_.size() ? times_[next_out_] : t_b);
+      const long n = std::max(1L, static_cast<long>(std::ceil((t_event - t) / o_.dt - 1e-9)));
+      const double h = (t_event - t) / static_cast<double>(n);
+      for (long k = 0; k < n; ++k) {
+        if (result_.steps >= o_.max_steps)
+          return fail(SimulationStatus::kTooManySteps,
+                      fmt::format("more than {} steps at t = {} s", o_.max_steps, t), t);
+        rk4_do_step(system, x, t, h);
+        ++result_.steps;
+        t = (k + 1 == n) ? t_event : t + h;
+        if (!finite(x))
+          return fail(SimulationStatus::kNonFinite,
+                      fmt::format("state became non-finite at t = {} s", t), t);
+      }
+      emit_reached(t, x);
+    }
+    return true;
+  }
+
+  template <class System>
+  bool adaptive_segment(const System& system, State& x, double t_a, double t_b) {
+    auto stepper =
+        odeint::make_dense_output(o_.abs_tol, o_.rel_tol, odeint::runge_kutta_dopri5<State>());
+    stepper.initialize(x, t_a, std::min(o_.dt, t_b - t_a));
+    State out{};
+    emit_reached(t_a, x);
+    while (stepper.current_time() < t_b) {
+      const double t = stepper.current_time();
+      if (result_.steps + result_.rejected_steps >= o_.max_steps)
+        return fail(SimulationStatus::kTooManySteps,
+                    fmt::format("more than {} steps at t = {} s", o_.max_steps, t), t);
+      try {
+        stepper.do_step(system);
+      } catch (const odeint::step_adjustment_error& e) {
+        return fail(SimulationStatus::kStepUnderflow,
+                    fmt::format("step size could not be adjusted at t = {} s: {}", t, e.what()), t);
+      }
+      ++result_.steps;
+      const double t_now = stepper.current_time();
+      if (!finite(stepper.current_state()) || !std::isfinite(stepper.current_time_step()))
+        return fail(SimulationStatus::kNonFinite,
+                    fmt::format("state became non-finite at t = {} s", t_now), t_now);
+      if (t_now < t_b && stepper.current_time_step() < o_.min_step)
+        return fail(SimulationStatus::kStepUnderflow,
+                    fmt::format("step size {:.3g} s below the minimum {:.3g} s at t = {} s",
+                                stepper.current_time_step(), o_.min_step, t_now),
+                    t_now);
+      // Output samples that fall in [t_a, t_b] (the segment's start only for the first one).
+      while (next_out_ < times_.size() && times_[next_out_] <= std::min(t_now, t_b)) {
+        stepper.calc_state(times_[next_out_], out);
+        result_.samples.push_back(traits_.sample(times_[next_out_], out));
+        ++next_out_;
+      }
+    }
+    stepper.calc_state(t_b, x);
+    emit_reached(t_b, x);
+    return true;
+  }
+
+  const SimulationOptions& o_;
+  Traits traits_;
+  std::vector<double> bounds_;
+  std::vector<double> times_;
+  std::size_t next_out_{0};
+  SimulationResult result_{};
+};
+
+struct VesselTraits {
+  const Vessel* vessel;
+  const SimulationInput* input;
+  double begin_segment(double /*t_a*/, State6& /*x*/, double t_b) const { return t_b; }
+  void end_segment(double /*t*/, State6& /*x*/) const {}
+  VesselSystem system(double t_a) const {
+    return VesselSystem{vessel, &input->current, input->force.at(t_a)};
+  }
+  Sample sample(double t, const State6& x) const {
+    return Sample{t, Vec3(x[0], x[1], wrap_angle(x[2])), Vec3(x[3], x[4], x[5]),
+                  input->force.at(t)};
+  }
+};
+
+struct ModelTraits {
+  const Model* model;
+  const SimulationInput* input;
+  Commands commands;
+  Actuation act{};
+
+  // Sets the segment's commands; a propeller without lag takes its command at once; a rudder
+  // without lag ramps at its rate limit: the arrival time ends the segment early.
+  double begin_segment(double t_a, State8& x, double t_b) {
+    act.delta_cmd = commands.delta_cmd(t_a);
+    act.n_cmd = commands.n_cmd(t_a);
+    if (commands.propeller && act.propeller_lag <= 0.0) x[7] = act.n_cmd;
+    act.ramp = 0.0;
+    if (commands.rudder && act.rudder_lag <= 0.0) {
+      const double e = act.delta_cmd - x[6];
+      if (std::abs(e) <= act.rudder_rate * time_tol(t_a)) {
+        x[6] = act.delta_cmd;  // an unlimited rate (or a negligible move): there at once
+      } else {
+        act.ramp = std::copysign(act.rudder_rate, e);
+        const double arrival = t_a + std::abs(e) / act.rudder_rate;
+        if (arrival < t_b) return arrival;
+      }
+    }
+    return t_b;
+  }
+  void end_segment(double /*t*/, State8& x) const {
+    // A ramp that ends at its arrival time lands on the command exactly (no round-off drift).
+    if (act.ramp != 0.0 && std::abs(x[6] - act.delta_cmd) <= 1e-9 * (1.0 + std::abs(x[6])))
+      x[6] = act.delta_cmd;
+  }
+  ModelSystem system(double t_a) const {
+    return ModelSystem{model, &input->current, input->force.at(t_a), model->default_input(), act};
+  }
+  Sample sample(double t, const State8& x) const {
+    Sample s{t, Vec3(x[0], x[1], wrap_angle(x[2])), Vec3(x[3], x[4], x[5]), input->force.at(t)};
+    s.delta_cmd = commands.delta_cmd(t);
+    s.delta = x[6];
+    s.n_cmd = commands.n_cmd(t);
+    s.n = x[7];
+    return s;
+  }
+};
+
+void validate_input(const Model& model, const SimulationInput& input,
+                    const SimulationOptions& options) {
   std::string why;
   if (!options.is_valid(&why)) throw InvalidInput(why);
   require_finite(input.p0, "initial pose");
@@ -139,114 +407,80 @@ SimulationResult simulate(const Vessel& vessel, const SimulationInput& input,
   if (input.current.speed < 0.0)
     throw InvalidInput(fmt::format("current speed must be >= 0, got {}", input.current.speed));
   input.force.validate();
-
-  SimulationResult result;
-  const std::vector<double> times = output_times(options);
-  result.samples.reserve(times.size());
-
-  // Segment boundaries: 0, each force step inside (0, duration), duration.
-  std::vector<double> bounds{0.0};
-  for (const auto& s : input.force.steps)
-    if (s.t > 0.0 && s.t < options.duration) bounds.push_back(s.t);
-  bounds.push_back(options.duration);
-
-  State x{input.p0(0), input.p0(1), input.p0(2), input.nu0(0), input.nu0(1), input.nu0(2)};
-  std::size_t next_out = 0;
-  auto fail = [&](SimulationStatus status, std::string message, double t) {
-    result.status = status;
-    result.message = std::move(message);
-    result.final_time = t;
-    return result;
-  };
-
-  auto time_tol = [](double t) { return 1e-9 * std::max(1.0, std::abs(t)); };
-  // Emits every output sample whose time has been reached by the state x at time t.
-  auto emit_reached = [&](double t, const State& state) {
-    while (next_out < times.size() && times[next_out] <= t + time_tol(t)) {
-      result.samples.push_back(
-          make_sample(times[next_out], state, input.force.at(times[next_out])));
-      ++next_out;
-    }
-  };
-
-  for (std::size_t seg = 0; seg + 1 < bounds.size(); ++seg) {
-    const double t_a = bounds[seg], t_b = bounds[seg + 1];
-    const System system{&vessel, &input.current, input.force.at(t_a)};
-
-    if (options.integrator == Integrator::kRk4) {
-      odeint::runge_kutta4<State> stepper;
-      double t = t_a;
-      emit_reached(t, x);
-      // March between consecutive event times (outputs and the segment end) in equal steps
-      // no longer than dt, so every output sample lies on the integration grid.
-      while (t < t_b - time_tol(t_b)) {
-        const double t_event = std::min(t_b, next_out < times.size() ? times[next_out] : t_b);
-        const long n =
-            std::max(1L, static_cast<long>(std::ceil((t_event - t) / options.dt - 1e-9)));
-        const double h = (t_event - t) / static_cast<double>(n);
-        for (long k = 0; k < n; ++k) {
-          if (result.steps >= options.max_steps)
-            return fail(SimulationStatus::kTooManySteps,
-                        fmt::format("more than {} steps at t = {} s", options.max_steps, t), t);
-          stepper.do_step(system, x, t, h);
-          ++result.steps;
-          t = (k + 1 == n) ? t_event : t + h;
-          if (!finite(x))
-            return fail(SimulationStatus::kNonFinite,
-                        fmt::format("state became non-finite at t = {} s", t), t);
-        }
-        emit_reached(t, x);
-      }
-      result.final_time = t_b;
-    } else {
-      auto stepper = odeint::make_dense_output(options.abs_tol, options.rel_tol,
-                                               odeint::runge_kutta_dopri5<State>());
-      stepper.initialize(x, t_a, std::min(options.dt, t_b - t_a));
-      State out{};
-      // Output samples that fall in [t_a, t_b] (the segment's start only for the first one).
-      auto emit_until = [&](double t_limit) {
-        while (next_out < times.size() && times[next_out] <= t_limit) {
-          stepper.calc_state(times[next_out], out);
-          result.samples.push_back(
-              make_sample(times[next_out], out, input.force.at(times[next_out])));
-          ++next_out;
-        }
-      };
-      emit_reached(t_a, x);
-      while (stepper.current_time() < t_b) {
-        if (result.steps + result.rejected_steps >= options.max_steps)
-          return fail(SimulationStatus::kTooManySteps,
-                      fmt::format("more than {} steps at t = {} s", options.max_steps,
-                                  stepper.current_time()),
-                      stepper.current_time());
-        try {
-          stepper.do_step(system);
-        } catch (const odeint::step_adjustment_error& e) {
-          return fail(SimulationStatus::kStepUnderflow,
-                      fmt::format("step size could not be adjusted at t = {} s: {}",
-                                  stepper.current_time(), e.what()),
-                      stepper.current_time());
-        }
-        ++result.steps;
-        const State& xs = stepper.current_state();
-        if (!finite(xs) || !std::isfinite(stepper.current_time_step()))
-          return fail(SimulationStatus::kNonFinite,
-                      fmt::format("state became non-finite at t = {} s", stepper.current_time()),
-                      stepper.current_time());
-        if (stepper.current_time() < t_b && stepper.current_time_step() < options.min_step)
-          return fail(
-              SimulationStatus::kStepUnderflow,
-              fmt::format("step size {:.3g} s below the minimum {:.3g} s at t = {} s",
-                          stepper.current_time_step(), options.min_step, stepper.current_time()),
-              stepper.current_time());
-        emit_until(std::min(stepper.current_time(), t_b));
-      }
-      stepper.calc_state(t_b, x);
-      emit_reached(t_b, x);
-      result.final_time = t_b;
-    }
+  if (input.rudder) {
+    if (!model.rudder())
+      throw InvalidInput(fmt::format("rudder commands: this {} model has no rudder (inputs: {})",
+                                     model.form(), model.input_names()));
+    input.rudder->validate("rudder");
+    const RudderActuator r = *model.rudder();
+    if (!(r.max_angle > 0.0) || !(r.max_rate > 0.0) || !(r.time_constant >= 0.0))
+      throw InvalidInput(fmt::format(
+          "rudder actuator: limits must be > 0 (angle {} rad, rate {} rad/s) and the time "
+          "constant >= 0 (got {} s)",
+          r.max_angle, r.max_rate, r.time_constant));
   }
-  return result;
+  if (input.propeller) {
+    if (!model.propeller())
+      throw InvalidInput(
+          fmt::format("propeller commands: this {} model has no propeller (inputs: {})",
+                      model.form(), model.input_names()));
+    input.propeller->validate("propeller");
+  }
+  if (input.delta0) require_finite(*input.delta0, "initial rudder angle");
+  if (input.n0) require_finite(*input.n0, "initial propeller speed");
+}
+
+// 0, every force/command step inside (0, duration), duration.
+std::vector<double> segment_bounds(const SimulationInput& input, double duration) {
+  std::vector<double> bounds{0.0};
+  auto add = [&](double t) {
+    if (t > 0.0 && t < duration) bounds.push_back(t);
+  };
+  for (const auto& s : input.force.steps) add(s.t);
+  if (input.rudder)
+    for (const auto& s : input.rudder->steps) add(s.t);
+  if (input.propeller)
+    for (const auto& s : input.propeller->steps) add(s.t);
+  bounds.push_back(duration);
+  std::sort(bounds.begin(), bounds.end());
+  bounds.erase(std::unique(bounds.begin(), bounds.end()), bounds.end());
+  return bounds;
+}
+
+}  // namespace
+
+void rk4_step(const Vessel& vessel, const Current& current, const Vec3& force, double dt, Vec3& p,
+              Vec3& nu) {
+  State6 x{p(0), p(1), p(2), nu(0), nu(1), nu(2)};
+  rk4_do_step(VesselSystem{&vessel, &current, force}, x, 0.0, dt);
+  p << x[0], x[1], x[2];
+  nu << x[3], x[4], x[5];
+}
+
+SimulationResult simulate(const Model& model, const SimulationInput& input,
+                          const SimulationOptions& options) {
+  validate_input(model, input, options);
+  std::vector<double> bounds = segment_bounds(input, options.duration);
+  const auto* vessel = dynamic_cast<const Vessel*>(&model);
+  if (vessel) {  // the note's ship: 6 states, eq. (9) of kinetics.h directly
+    Runner<State6, VesselTraits> runner(options, VesselTraits{vessel, &input}, std::move(bounds));
+    return runner.run(
+        State6{input.p0(0), input.p0(1), input.p0(2), input.nu0(0), input.nu0(1), input.nu0(2)});
+  }
+  ModelTraits traits{&model, &input, Commands{&input, model.rudder(), model.propeller(), 0.0}};
+  traits.act.i_delta = model.find_input("delta").value_or(-1);
+  traits.act.i_n = model.find_input("n").value_or(-1);
+  if (traits.act.i_n >= 0) traits.commands.n_default = model.default_input()(traits.act.i_n);
+  if (const auto r = model.rudder()) {
+    traits.act.rudder_lag = r->time_constant;
+    traits.act.rudder_rate = r->max_rate;
+  }
+  if (const auto pr = model.propeller()) traits.act.propeller_lag = pr->time_constant;
+  const double delta0 = input.delta0.value_or(traits.commands.delta_cmd(0.0));
+  const double n0 = input.n0.value_or(traits.commands.n_cmd(0.0));
+  Runner<State8, ModelTraits> runner(options, std::move(traits), std::move(bounds));
+  return runner.run(State8{input.p0(0), input.p0(1), input.p0(2), input.nu0(0), input.nu0(1),
+                           input.nu0(2), delta0, n0});
 }
 
 }  // namespace shipstab

@@ -1,11 +1,20 @@
-// Time simulation of (p, nu) with piecewise-constant forces: fixed-step RK4 and an adaptive
-// error-controlled Dormand–Prince 5(4) integrator with dense output (Boost.Odeint).
+// Time simulation of any model (model.h): the state (p, nu) plus the actuator states (rudder
+// angle δ, propeller speed n), with piecewise-constant force and command schedules: fixed-step
+// RK4 and an adaptive error-controlled Dormand–Prince 5(4) integrator with dense output
+// (Boost.Odeint).
+//
+// Actuators (Model::rudder(), Model::propeller()): the command is saturated to the limits; with a
+// lag T > 0, T δ̇ = δ_cmd − δ clipped to the rate limit; with T = 0 the rudder moves at its rate
+// limit until it reaches the command (the arrival time is a segment boundary, so the motion is
+// integrated exactly) and the propeller takes the command at once.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "shipstab/kinetics.h"
+#include "shipstab/model/model.h"
 
 namespace shipstab {
 
@@ -22,6 +31,22 @@ struct ForceSchedule {
   Vec3 at(double t) const;
   /// Throws InvalidInput if times are not finite and strictly increasing or forces not finite.
   void validate() const;
+};
+
+/// Piecewise-constant command of one input: value(t) = steps[k].value for the last step with
+/// steps[k].t ≤ t, and `initial` before the first step. Step times strictly increasing.
+struct InputSchedule {
+  struct Step {
+    double t;      ///< [s]
+    double value;  ///< in the input's unit (rad for the rudder, 1/s for the propeller)
+  };
+  double initial{0.0};
+  std::vector<Step> steps{};
+
+  double at(double t) const;
+  /// Throws InvalidInput naming `what` if times are not finite and strictly increasing or a
+  /// value is not finite.
+  void validate(std::string_view what) const;
 };
 
 enum class Integrator { kRk4, kAdaptive };
@@ -46,6 +71,13 @@ struct SimulationInput {
   Vec3 nu0{Vec3::Zero()};  ///< initial body velocity [u, v, r]
   Current current{};
   ForceSchedule force{};
+  /// Rudder command δ_cmd(t) [rad] (δ > 0 turns to starboard); needs a model with `delta`.
+  std::optional<InputSchedule> rudder{};
+  /// Propeller command n_cmd(t) [1/s]; needs a model with `n`. Unset: the model's default n.
+  std::optional<InputSchedule> propeller{};
+  /// Initial actual rudder angle [rad] / shaft speed [1/s]; unset: the initial command.
+  std::optional<double> delta0{};
+  std::optional<double> n0{};
 };
 
 struct Sample {
@@ -53,6 +85,10 @@ struct Sample {
   Vec3 p;  ///< ψ wrapped to [−π, π]
   Vec3 nu;
   Vec3 force;
+  double delta_cmd{0.0};  ///< rudder command [rad] (0 for a model without rudder)
+  double delta{0.0};      ///< actual rudder angle [rad]
+  double n_cmd{0.0};      ///< propeller command [1/s] (0 for a model without propeller)
+  double n{0.0};          ///< actual shaft speed [1/s]
 };
 
 enum class SimulationStatus { kSuccess, kNonFinite, kStepUnderflow, kTooManySteps };
@@ -69,10 +105,11 @@ struct SimulationResult {
   std::string brief_report() const;
 };
 
-/// Simulates; never throws for numerical failure (it is in the status). Throws InvalidInput for
-/// invalid options or non-finite inputs. The integrator restarts at every force step so the
-/// discontinuities are resolved exactly.
-SimulationResult simulate(const Vessel& vessel, const SimulationInput& input,
+/// Simulates any model; never throws for numerical failure (it is in the status). Throws
+/// InvalidInput for invalid options, non-finite inputs, or a rudder/propeller schedule for a
+/// model without that input. The integrator restarts at every force or command step (and where
+/// a rate-limited rudder reaches its command) so the discontinuities are resolved exactly.
+SimulationResult simulate(const Model& model, const SimulationInput& input,
                           const SimulationOptions& options);
 
 /// One classic RK4 step of (p, nu) with constant force, exactly as simulate() takes it.

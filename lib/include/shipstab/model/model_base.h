@@ -12,6 +12,7 @@
 // Include this header only in the .cpp of a model (AutoDiff is a heavy include).
 #pragma once
 
+#include <Eigen/Core>
 #include <type_traits>
 #include <unsupported/Eigen/AutoDiff>
 
