@@ -98,8 +98,42 @@ Mat3 velocity_jacobian(const Vessel& vessel, const Current& current, double psi,
   return vessel.mass_matrix_inverse() * rhs;
 }
 
+namespace {
+// eq. (9) for diagonal M_RB, M_A, M⁻¹ and D_l in scalars: the same operations as the matrix
+// expressions below without the products with zeros (so the same numbers, faster).
+Vec3 acceleration_diagonal(const Vessel& vessel, const Current& current, double psi, const Vec3& nu,
+                           const Vec3& force) {
+  const double u = nu(0), v = nu(1), r = nu(2);
+  double ur = u, vr = v;
+  double f0 = force(0), f1 = force(1), f2 = force(2);
+  const Mat3& ma = vessel.added_mass();
+  const Mat3& mrb = vessel.rigid_body_mass();
+  if (current.speed != 0.0) {
+    const double a = current.direction - psi;
+    const double uc_cos = current.speed * std::cos(a), uc_sin = current.speed * std::sin(a);
+    ur -= uc_cos;
+    vr -= uc_sin;
+    f0 += ma(0, 0) * (uc_sin * r);
+    f1 += ma(1, 1) * (-uc_cos * r);
+  }
+  const Vec3 d_nl = nonlinear_damping_diagonal(vessel, Vec3(ur, vr, r));
+  const Mat3& dl = vessel.linear_damping();
+  const double damp0 = dl(0, 0) * ur + d_nl(0) * ur;
+  const double damp1 = dl(1, 1) * vr + d_nl(1) * vr;
+  const double damp2 = dl(2, 2) * r + d_nl(2) * r;
+  const double hu = mrb(0, 0) * u, hv = mrb(1, 1) * v;    // h = M_RB nu
+  const double hau = ma(0, 0) * ur, hav = ma(1, 1) * vr;  // h_A = M_A nu_r
+  f0 -= (damp0 + -r * hv) + -r * hav;
+  f1 -= (damp1 + r * hu) + r * hau;
+  f2 -= (damp2 + (u * hv - v * hu)) + (ur * hav - vr * hau);
+  const Mat3& m_inv = vessel.mass_matrix_inverse();
+  return {m_inv(0, 0) * f0, m_inv(1, 1) * f1, m_inv(2, 2) * f2};
+}
+}  // namespace
+
 Vec3 acceleration(const Vessel& vessel, const Current& current, double psi, const Vec3& nu,
                   const Vec3& force) {
+  if (vessel.is_diagonal()) return acceleration_diagonal(vessel, current, psi, nu, force);
   // nu_c and nu_c_dot of eq. (5)–(6) share one sine and cosine of (β_c − ψ).
   Vec3 nu_r = nu;
   Vec3 rhs = force;

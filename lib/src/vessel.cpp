@@ -288,6 +288,8 @@ Vessel::Vessel(VesselSpec spec) : spec_(std::move(spec)) {
     throw InvalidInput("mass matrix M = M_RB + M_A is not positive definite");
   m_inv_ = llt.solve(Mat3::Identity());
   m_inv_ = 0.5 * (m_inv_ + m_inv_.transpose()).eval();
+  auto is_diag = [](const Mat3& a) { return (a - Mat3(a.diagonal().asDiagonal())).isZero(0.0); };
+  diagonal_ = is_diag(m_rb_) && is_diag(m_a_) && is_diag(m_inv_) && is_diag(d_l_);
 }
 
 namespace samples {

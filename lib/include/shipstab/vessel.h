@@ -135,6 +135,9 @@ class Vessel final : public Model {
   const Vec3& cubic_damping() const { return d_c_; }
   DragLaw drag_law() const { return spec_.drag_law; }
   double mass() const { return m_rb_(0, 0); }
+  /// True when M_RB, M_A, M⁻¹ and D_l are diagonal (the idealized ship): kinetics then takes a
+  /// scalar fast path that gives bit for bit the numbers of the matrix expressions.
+  bool is_diagonal() const { return diagonal_; }
 
   // ---- Model -------------------------------------------------------------------------------
   std::string_view form() const override;
@@ -175,6 +178,7 @@ class Vessel final : public Model {
   VesselSpec spec_;
   Mat3 m_rb_, m_a_, m_, m_inv_, d_l_;
   Vec3 d_q_, d_c_;
+  bool diagonal_{false};
 };
 
 /// Named sample vessels used by tests, apps and docs alike (cf. Pinocchio sample-models).
