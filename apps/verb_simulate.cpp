@@ -8,6 +8,7 @@
 
 #include "cli_common.h"
 #include "shipstab/analysis/stability.h"
+#include "shipstab/scenario.h"
 #include "shipstab/vessel_io.h"
 
 namespace shipstab::cli {
@@ -135,20 +136,15 @@ void run(const SimulateOptions& o) {
   }
 
   const Vessel vessel(spec);
+  std::optional<double> u_crit;
   if (scenario.start_at_critical_speed) {
     const auto result = analysis::critical_speed(vessel);
     if (!result.usable() || !result.u_crit)
       throw NumericalFailure(
           fmt::format("start_at_critical_speed: no critical speed ({})", result.brief_report()));
-    scenario.input.nu0(0) = *result.u_crit;
+    u_crit = result.u_crit;
   }
-  if (scenario.hold_surge_speed) {
-    // Thrust that balances still-water surge damping at the initial speed: F_u = [D(nu0) nu0]_u.
-    const Vec3 nu0(scenario.input.nu0(0), 0.0, 0.0);
-    const double thrust = damping_force(vessel, nu0)(0);
-    scenario.input.force.initial(0) += thrust;
-    for (auto& step : scenario.input.force.steps) step.force(0) += thrust;
-  }
+  apply_scenario_flags(vessel, u_crit, scenario);
 
   const SimulationResult result = simulate(vessel, scenario.input, scenario.options);
   if (!result.ok())
