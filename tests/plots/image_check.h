@@ -1,15 +1,27 @@
 // Checks of rendered files shared by the plots and report tests: PNG signature and IHDR size,
-// SVG well-formedness (start and closing tag).
+// SVG well-formedness (start and closing tag); and a fresh temporary folder per test.
 #pragma once
 
+#include <unistd.h>
 #include <array>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <string_view>
 
 namespace shipstab::test {
+
+/// An empty folder TMPDIR/shipstab_PREFIX_NAME_PID (removed first if it exists).
+inline std::filesystem::path fresh_test_dir(std::string_view prefix, std::string_view name) {
+  const std::filesystem::path d = std::filesystem::temp_directory_path() /
+                                  ("shipstab_" + std::string(prefix) + "_" + std::string(name) +
+                                   "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
+}
 
 inline std::string read_all(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);

@@ -22,11 +22,7 @@ using shipstab::test::svg_ok;
 namespace {
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / fmt::format("shipstab_plots_{}_{}", name, ::getpid());
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return shipstab::test::fresh_test_dir("plots", name);
 }
 
 // A two-panel figure: a sine line with a NaN gap, dashed and point series, a vertical line and
