@@ -51,13 +51,15 @@ std::string_view to_string(RenderStatus status) {
       return "gnuplot missing";
     case RenderStatus::kFailed:
       return "failed";
+    case RenderStatus::kTimedOut:
+      return "timed out";
     case RenderStatus::kInvalid:
       return "invalid";
   }
   return "?";
 }
 
-std::optional<fs::path> find_gnuplot(const std::string& path_env) {
+std::optional<fs::path> find_executable(std::string_view name, const std::string& path_env) {
   std::size_t start = 0;
   while (start <= path_env.size()) {
     auto colon = path_env.find(':', start);
@@ -65,13 +67,17 @@ std::optional<fs::path> find_gnuplot(const std::string& path_env) {
     const std::string dir = path_env.substr(start, colon - start);
     start = colon + 1;
     if (dir.empty()) continue;  // an empty entry would mean ".": not searched on purpose
-    const fs::path candidate = fs::path(dir) / "gnuplot";
+    const fs::path candidate = fs::path(dir) / name;
     struct stat st {};
     if (::stat(candidate.c_str(), &st) == 0 && S_ISREG(st.st_mode) &&
         ::access(candidate.c_str(), X_OK) == 0)
       return candidate;
   }
   return std::nullopt;
+}
+
+std::optional<fs::path> find_gnuplot(const std::string& path_env) {
+  return find_executable("gnuplot", path_env);
 }
 
 std::optional<fs::path> find_gnuplot() {
@@ -315,11 +321,37 @@ bool svg_valid(const fs::path& p) {
   return s.find("<svg") != std::string::npos && s.find("</svg>") != std::string::npos;
 }
 
+// How gnuplot is run: the binary, and the `timeout` that bounds each run (if there is one).
+struct Runner {
+  fs::path gnuplot;
+  std::optional<fs::path> timeout_binary;
+  double timeout{60.0};  // [s]
+  // The command line of one run: `timeout -k 2 T gnuplot`, or gnuplot alone.
+  std::string command() const {
+    if (!timeout_binary) return sh_quote(gnuplot.string());
+    return fmt::format("{} -k 2 {} {}", sh_quote(timeout_binary->string()), number(timeout),
+                       sh_quote(gnuplot.string()));
+  }
+  // coreutils timeout exits 124 after TERM, 128 + 9 after the KILL of -k.
+  bool timed_out(int exit_code, double seconds) const {
+    return timeout_binary && (exit_code == 124 || exit_code == 137) && seconds >= timeout * 0.99;
+  }
+};
+
+// The `timeout` of coreutils on PATH, else in /usr/bin or /bin.
+std::optional<fs::path> find_timeout() {
+  const char* path = std::getenv("PATH");
+  if (auto t = find_executable("timeout", path == nullptr ? std::string{} : std::string{path}))
+    return t;
+  return find_executable("timeout", "/usr/bin:/bin");
+}
+
 // Renders one (valid, already written) figure through a gnuplot-iostream pipe. The shell
-// command starts gnuplot in `dir` with its stdin on the pipe and stderr in a log, closes its
-// own copy of the pipe (so a gnuplot that dies makes our writes fail with EPIPE instead of
-// blocking) and records gnuplot's exit status in a file.
-void render_one(const Figure& f, const fs::path& dir, const fs::path& gnuplot, FigureOutput& out) {
+// command starts gnuplot (under `timeout`) in `dir` with its stdin on the pipe and stderr in a
+// log, closes its own copy of the pipe (so a gnuplot that dies makes our writes fail with EPIPE
+// instead of blocking) and records gnuplot's exit status in a file.
+void render_one(const Figure& f, const fs::path& dir, const Runner& runner, FigureOutput& out) {
+  const auto t0 = std::chrono::steady_clock::now();
   const fs::path png_tmp = dir / fmt::format(".{}.png.tmp{}", f.name, ::getpid());
   const fs::path svg_tmp = dir / fmt::format(".{}.svg.tmp{}", f.name, ::getpid());
   const fs::path log_tmp = dir / fmt::format(".{}.log.tmp{}", f.name, ::getpid());
@@ -327,7 +359,7 @@ void render_one(const Figure& f, const fs::path& dir, const fs::path& gnuplot, F
   const std::string cmd = fmt::format(
       "cd {} && exec 3<&0 </dev/null && {{ {} <&3 3<&- 2>{} & exec 3<&-; wait $!; "
       "echo $? >{}; }}",
-      sh_quote(dir.string()), sh_quote(gnuplot.string()), sh_quote(log_tmp.filename().string()),
+      sh_quote(dir.string()), runner.command(), sh_quote(log_tmp.filename().string()),
       sh_quote(status_tmp.filename().string()));
   std::error_code ec;
   try {
@@ -346,7 +378,13 @@ void render_one(const Figure& f, const fs::path& dir, const fs::path& gnuplot, F
     if (!(st >> code)) code = -1;
     out.exit_code = code;
     const std::string err = last_error(log_tmp);
-    if (code == 0 && err.empty() && png_valid(png_tmp) && svg_valid(svg_tmp)) {
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (runner.timed_out(code, seconds)) {
+      out.status = RenderStatus::kTimedOut;
+      out.message =
+          fmt::format("gnuplot did not finish within {} s and was killed", number(runner.timeout));
+    } else if (code == 0 && err.empty() && png_valid(png_tmp) && svg_valid(svg_tmp)) {
       out.png = dir / (f.name + ".png");
       out.svg = dir / (f.name + ".svg");
       fs::rename(png_tmp, out.png, ec);
@@ -376,6 +414,9 @@ void render_one(const Figure& f, const fs::path& dir, const fs::path& gnuplot, F
 
 RenderSummary render_figures(const std::vector<Figure>& figures, const fs::path& dir,
                              const RenderOptions& options) {
+  if (!(std::isfinite(options.timeout) && options.timeout > 0.0))
+    throw InvalidInput(
+        fmt::format("gnuplot timeout must be > 0 s, got {}", number(options.timeout)));
   std::signal(SIGPIPE, SIG_IGN);  // a gnuplot that dies early must not kill us
   const auto t0 = std::chrono::steady_clock::now();
   RenderSummary summary;
@@ -410,11 +451,25 @@ RenderSummary render_figures(const std::vector<Figure>& figures, const fs::path&
     }
   }
 
-  // One gnuplot per figure, `jobs` at a time (each worker thread owns its Gnuplot pipe).
+  // One gnuplot per figure, `jobs` at a time (each worker thread owns its Gnuplot pipe). After a
+  // run timed out the figures not yet started are not run.
+  Runner runner;
+  if (have_gnuplot) runner = Runner{*summary.gnuplot, find_timeout(), options.timeout};
   std::atomic<std::size_t> next{0};
+  std::atomic<int> processes{0};
+  std::atomic<bool> timed_out{false};
   auto worker = [&] {
-    for (std::size_t k = next++; k < to_run.size(); k = next++)
-      render_one(figures[to_run[k]], dir, *summary.gnuplot, summary.figures[to_run[k]]);
+    for (std::size_t k = next++; k < to_run.size(); k = next++) {
+      FigureOutput& out = summary.figures[to_run[k]];
+      if (timed_out) {
+        out.status = RenderStatus::kTimedOut;
+        out.message = "not run: an earlier gnuplot run timed out";
+        continue;
+      }
+      ++processes;
+      render_one(figures[to_run[k]], dir, runner, out);
+      if (out.status == RenderStatus::kTimedOut) timed_out = true;
+    }
   };
   const std::size_t jobs =
       std::min(to_run.size(), static_cast<std::size_t>(std::max(1, options.jobs)));
@@ -422,9 +477,10 @@ RenderSummary render_figures(const std::vector<Figure>& figures, const fs::path&
   for (std::size_t t = 1; t < jobs; ++t) threads.emplace_back(worker);
   if (!to_run.empty()) worker();
   for (auto& t : threads) t.join();
-  summary.processes = static_cast<int>(to_run.size());
+  summary.processes = processes;
   for (const auto& out : summary.figures) {
     if (out.status == RenderStatus::kRendered) ++summary.rendered;
+    if (out.status == RenderStatus::kTimedOut) ++summary.timed_out;
     if (out.status == RenderStatus::kFailed || out.status == RenderStatus::kInvalid)
       ++summary.failed;
   }
@@ -436,8 +492,14 @@ RenderSummary render_figures(const std::vector<Figure>& figures, const fs::path&
         "gnuplot not found on PATH: no PNG/SVG figures; tables, .dat and .gp written (install "
         "gnuplot-nox and run `gnuplot NAME.gp`)";
   else
-    summary.message = fmt::format("{} of {} figures rendered with {} ({} failed)", summary.rendered,
-                                  figures.size(), summary.gnuplot->string(), summary.failed);
+    summary.message = fmt::format(
+        "{} of {} figures rendered with {} ({} failed{})", summary.rendered, figures.size(),
+        summary.gnuplot->string(), summary.failed,
+        summary.timed_out > 0 ? fmt::format(", {} timed out", summary.timed_out) : std::string());
+  if (summary.timed_out > 0)
+    summary.timeout_message = fmt::format("gnuplot killed after {} s", number(options.timeout));
+  if (have_gnuplot && !runner.timeout_binary)
+    summary.message += " (no `timeout` found: gnuplot runs are not bounded)";
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return summary;
 }

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -12,6 +13,7 @@
 #include <limits>
 
 #include "plots/image_check.h"
+#include "shipstab/types.h"
 
 namespace fs = std::filesystem;
 using namespace shipstab::plots;
@@ -255,6 +257,50 @@ TEST(Render, GnuplotThatDiesWithoutReadingDoesNotHangOrKill) {
   EXPECT_EQ(summary.failed, 2);
   EXPECT_EQ(summary.processes, 2);
   expect_nothing_rendered(out);
+  fs::remove_all(dir);
+}
+
+TEST(Render, HangingGnuplotIsKilledAfterTheTimeout) {
+  // A fake gnuplot that never finishes (and never reads the pipe): the first runs are killed
+  // after the timeout with their process group (the shell's sleep too), the figures not yet
+  // started are not run, and nothing but .dat/.gp is left.
+  const fs::path dir = fresh_dir("hang");
+  const fs::path fake = fake_gnuplot(dir, "sleep 30\n");
+  const fs::path out = dir / "out";
+  fs::create_directories(out);
+  RenderOptions o;
+  o.gnuplot = fake;
+  o.timeout = 0.5;
+  o.jobs = 2;
+  std::vector<Figure> figures;
+  for (const char* name : {"a", "b", "c", "d"}) {
+    figures.push_back(sample_figure());
+    figures.back().name = name;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto summary = render_figures(figures, out, o);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_LT(seconds, 10.0);  // about one timeout (+ the 2 s grace of KILL at worst)
+  ASSERT_EQ(summary.figures.size(), 4u);
+  EXPECT_EQ(summary.timed_out, 4);
+  EXPECT_EQ(summary.rendered, 0);
+  EXPECT_LE(summary.processes, 2);  // the two started at once; the others are not run
+  int killed = 0;
+  for (const auto& f : summary.figures) {
+    EXPECT_EQ(f.status, RenderStatus::kTimedOut) << f.name;
+    EXPECT_EQ(to_string(f.status), "timed out");
+    killed += f.message.find("did not finish within 0.5 s") != std::string::npos;
+    EXPECT_FALSE(fs::exists(out / (f.name + ".png")));
+    EXPECT_TRUE(fs::exists(out / (f.name + ".gp")));
+  }
+  EXPECT_EQ(killed, summary.processes);
+  EXPECT_NE(summary.message.find("4 timed out"), std::string::npos) << summary.message;
+  EXPECT_NE(summary.timeout_message.find("killed after 0.5 s"), std::string::npos);
+  EXPECT_FALSE(has_temp_files(out));
+  RenderOptions bad = o;
+  bad.timeout = 0.0;
+  EXPECT_THROW(render_figures(figures, out, bad), shipstab::InvalidInput);
   fs::remove_all(dir);
 }
 

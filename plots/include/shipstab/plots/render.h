@@ -23,6 +23,9 @@ std::string_view shipstab_version();
 /// nullopt when there is none. Checked before any gnuplot run (a missing binary would otherwise
 /// surface as SIGPIPE / exit 127).
 std::optional<std::filesystem::path> find_gnuplot(const std::string& path_env);
+/// The first executable `name` in the colon-separated `path_env`, or nullopt.
+std::optional<std::filesystem::path> find_executable(std::string_view name,
+                                                     const std::string& path_env);
 /// find_gnuplot(getenv("PATH")) (empty PATH: not found).
 std::optional<std::filesystem::path> find_gnuplot();
 
@@ -40,6 +43,11 @@ struct RenderOptions {
   bool run_gnuplot{true};
   /// gnuplot pipes run at the same time (one worker thread each), >= 1, default 2.
   int jobs{2};
+  /// Longest one gnuplot run may take [s], > 0, default 60 (a figure takes well under 1 s).
+  /// A run still going then is killed with its process group (coreutils `timeout`: TERM, KILL
+  /// 2 s later) and its figure is kTimedOut; figures not yet started are not run (kTimedOut
+  /// too), so a hanging gnuplot costs about one timeout in all, not one per figure.
+  double timeout{60.0};
 };
 
 enum class RenderStatus {
@@ -47,6 +55,7 @@ enum class RenderStatus {
   kSkipped,         ///< run_gnuplot false: .dat and .gp only
   kGnuplotMissing,  ///< no gnuplot found: .dat and .gp only
   kFailed,          ///< gnuplot failed (message holds its last error line); no PNG/SVG left
+  kTimedOut,        ///< gnuplot killed after RenderOptions::timeout, or not run after that
   kInvalid,         ///< Figure::is_valid failed; nothing written
 };
 std::string_view to_string(RenderStatus status);
@@ -63,8 +72,11 @@ struct RenderSummary {
   std::vector<FigureOutput> figures{};
   std::optional<std::filesystem::path> gnuplot{};  ///< the binary used
   int rendered{0};
-  int failed{0};     ///< kFailed + kInvalid
+  int failed{0};     ///< kFailed + kInvalid (kTimedOut not counted)
   int processes{0};  ///< gnuplot runs (one per figure)
+  int timed_out{0};  ///< kTimedOut figures
+  /// One line when a run timed out, e.g. "gnuplot killed after 60 s"; empty otherwise.
+  std::string timeout_message{};
   double seconds{0.0};
   std::string message{};  ///< one line: what happened (e.g. "gnuplot not found on PATH")
   bool all_rendered() const { return rendered == static_cast<int>(figures.size()); }
