@@ -26,6 +26,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(ShipstabWarnings)
+include(ShipstabEmbed)
 include(GNUInstallDirs)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -37,6 +38,7 @@ find_package(nlohmann_json 3 REQUIRED)
 
 add_subdirectory(lib)
 add_subdirectory(analysis)
+add_subdirectory(reporting)
 add_subdirectory(plots)
 if(SHIPSTAB_BUILD_APPS)
   add_subdirectory(apps)

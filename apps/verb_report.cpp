@@ -1,16 +1,20 @@
 // `shipstab report`: runs every analysis on one vessel and writes DIR/index.html (a
 // self-contained stability report), DIR/report.json, CSV tables and every figure (NAME.dat +
 // NAME.gp, and NAME.png/NAME.svg when gnuplot is available). Progress goes to stderr; the
-// path of the page is printed on stdout. The work is in plots/report.h.
+// path of the page is printed on stdout. Every flag is checked first; the analyses are
+// shipstab/report/report_data.h, the writing shipstab/plots/report.h.
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 
 #include "cli_common.h"
 #include "shipstab/plots/report.h"
+#include "shipstab/plots/staging.h"
+#include "shipstab/report/report_data.h"
 #include "shipstab/vessel_io.h"
 
 namespace shipstab::cli {
@@ -23,6 +27,7 @@ struct ReportArgs {
   bool no_plots{false};
   std::string scenario{};
   double tune_target{3.0};
+  double gnuplot_timeout{plots::ReportOptions{}.gnuplot_timeout};
 };
 
 // Fails early (exit 2, naming --out-dir) when the folder cannot be used or created.
@@ -54,26 +59,64 @@ std::string quote_arg(const std::string& s) {
   return out + "'";
 }
 
-void run(const ReportArgs& a) {
+// Every flag and input file checked before any work (one stderr line, nothing written).
+report::ReportDataOptions checked_options(const ReportArgs& a) {
   check_out_dir(a.out_dir);
-  if (!(a.tune_target > 0.0))
-    throw UsageError(fmt::format("--tune-target must be > 0 m/s, got {}", num(a.tune_target)));
-  const VesselSpec spec = resolve_spec(a.vessel);
-  plots::ReportOptions o;
-  o.out_dir = a.out_dir;
-  o.plots = !a.no_plots;
+  report::ReportDataOptions o;
   o.tune_target_u_crit = a.tune_target;
-  if (!a.scenario.empty()) o.scenario = load_scenario(a.scenario);
+  if (report::invalid_options(o)) {  // the only option set so far: the tune target
+    const auto [lo, hi] = report::tune_target_range();
+    throw UsageError(fmt::format("--tune-target must be inside ({}, {}) m/s, got {}", num(lo),
+                                 num(hi), num(a.tune_target)));
+  }
+  if (!(std::isfinite(a.gnuplot_timeout) && a.gnuplot_timeout > 0.0))
+    throw UsageError(
+        fmt::format("--gnuplot-timeout must be > 0 s, got {}", num(a.gnuplot_timeout)));
+  if (!a.scenario.empty()) {
+    o.scenario = load_scenario(a.scenario);
+    if (const auto why = report::invalid_options(o))
+      throw InvalidInput(fmt::format("{}: {}", a.scenario, *why));
+  }
+  return o;
+}
+
+std::string command_line(const ReportArgs& a) {
   std::string cmd = "shipstab report";
   if (!a.vessel.file.empty()) cmd += " --vessel " + quote_arg(a.vessel.file);
   for (const auto& s : a.vessel.overrides) cmd += " --set " + quote_arg(s);
   if (!a.scenario.empty()) cmd += " --scenario " + quote_arg(a.scenario);
   cmd += " --out-dir " + quote_arg(a.out_dir);
   if (a.tune_target != 3.0) cmd += " --tune-target " + num(a.tune_target);
+  if (a.gnuplot_timeout != plots::ReportOptions{}.gnuplot_timeout)
+    cmd += " --gnuplot-timeout " + num(a.gnuplot_timeout);
   if (a.no_plots) cmd += " --no-plots";
-  o.command_line = cmd;
-  o.progress = [](const std::string& line) { std::cerr << "shipstab report: " << line << '\n'; };
-  const auto result = plots::write_report(spec, o);
+  return cmd;
+}
+
+// Makes (and removes) the report's staging folder: --out-dir fails here, not after the work.
+void probe_out_dir(const std::string& out_dir) {
+  try {
+    const plots::StagingFolder probe(out_dir);
+  } catch (const InvalidInput& e) {
+    throw UsageError(fmt::format("--out-dir {}", e.what()));
+  }
+}
+
+void run(const ReportArgs& a) {
+  report::ReportDataOptions data_options = checked_options(a);
+  const VesselSpec spec = resolve_spec(a.vessel);
+  const Vessel checked(spec);  // a non-physical vessel fails here, before any analysis
+  probe_out_dir(a.out_dir);
+  auto progress = [](const std::string& line) { std::cerr << "shipstab report: " << line << '\n'; };
+  data_options.progress = progress;
+  const report::ReportData data = report::compute_report_data(spec, data_options);
+  plots::ReportOptions o;
+  o.out_dir = a.out_dir;
+  o.plots = !a.no_plots;
+  o.gnuplot_timeout = a.gnuplot_timeout;
+  o.command_line = command_line(a);
+  o.progress = progress;
+  const auto result = plots::write_report(data, o);
   std::cerr << fmt::format("shipstab report: done in {:.2f} s ({} figures rendered, {} notes)\n",
                            result.seconds, result.render.rendered, result.warnings.size());
   std::cout << result.index_html.string() << '\n';
@@ -98,9 +141,14 @@ void register_report(CLI::App& app) {
   verb->add_option("--scenario", args->scenario,
                    "Scenario file (TOML) of the example simulation [default: the note's example "
                    "built in, = data/scenarios/note_example.toml]; the report's vessel is used");
+  const auto [lo, hi] = report::tune_target_range();
   verb->add_option("--tune-target", args->tune_target,
-                   "Critical speed [m/s] the tuning example aims for by tuning a22, > 0 "
-                   "[default: 3]");
+                   fmt::format("Critical speed [m/s] the tuning example aims for by tuning a22, "
+                               "inside the critical-speed search range ({}, {}) [default: 3]",
+                               num(lo), num(hi)));
+  verb->add_option("--gnuplot-timeout", args->gnuplot_timeout,
+                   "Longest one gnuplot run may take [s], > 0; a gnuplot still running then is "
+                   "killed and the remaining figures are given as data only [default: 60]");
   verb->callback([args] { run(*args); });
 }
 

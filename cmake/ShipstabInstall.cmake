@@ -1,13 +1,13 @@
 include(CMakePackageConfigHelpers)
 
 set(SHIPSTAB_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/shipstab)
-install(TARGETS shipstab_model shipstab_analysis shipstab_plots
+install(TARGETS shipstab_model shipstab_analysis shipstab_report shipstab_plots
         EXPORT shipstabTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY lib/include/ analysis/include/ plots/include/
+install(DIRECTORY lib/include/ analysis/include/ reporting/include/ plots/include/
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/shipstab)
 install(EXPORT shipstabTargets NAMESPACE shipstab:: DESTINATION ${SHIPSTAB_INSTALL_CMAKEDIR})

@@ -6,8 +6,11 @@ set_target_properties(shipstab_plots PROPERTIES EXPORT_NAME plots)
 target_include_directories(shipstab_plots PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(shipstab_plots PUBLIC shipstab_analysis PRIVATE fmt::fmt Boost::iostreams
+target_link_libraries(shipstab_plots PUBLIC shipstab_report PRIVATE fmt::fmt Boost::iostreams
                                             Boost::filesystem Boost::system
                                             nlohmann_json::nlohmann_json)
 shipstab_project_options(shipstab_plots)
 target_compile_definitions(shipstab_plots PRIVATE SHIPSTAB_VERSION="${PROJECT_VERSION}")
+# The page skeleton and CSS of index.html, compiled in (an installed shipstab reads no template).
+shipstab_embed_text(shipstab_plots ${CMAKE_CURRENT_SOURCE_DIR}/templates/report.html
+                    shipstab/plots/embedded/report_html.h shipstab::plots::embedded kReportHtml)

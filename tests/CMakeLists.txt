@@ -23,6 +23,7 @@ endfunction()
 
 shipstab_test_folder(lib shipstab::model)
 shipstab_test_folder(analysis shipstab::analysis)
+shipstab_test_folder(reporting shipstab::report)
 shipstab_test_folder(plots shipstab::plots)
 if(SHIPSTAB_BUILD_APPS)
   shipstab_test_folder(apps shipstab::analysis shipstab::plots)

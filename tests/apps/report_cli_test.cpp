@@ -6,10 +6,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <set>
@@ -369,4 +371,77 @@ TEST(ReportCliModes, BadFlagsAreUsageErrors) {
   const CliRun h = run_cli("report --help");
   EXPECT_EQ(h.code, 0);
   EXPECT_NE(h.out.find("--no-plots"), std::string::npos);
+}
+
+namespace {
+// Name -> content of every file in dir.
+std::map<std::string, std::string> folder_contents(const fs::path& dir) {
+  std::map<std::string, std::string> out;
+  for (const auto& e : fs::directory_iterator(dir))
+    out[e.path().filename().string()] = read_all(e.path());
+  return out;
+}
+}  // namespace
+
+TEST(ReportCliModes, BadTuneTargetFailsBeforeAnyWorkAndKeepsTheOldReport) {
+  // Out of the critical-speed search range: one stderr line naming the flag, exit 2, at once,
+  // and the existing report is not touched.
+  const fs::path dir = fresh("badtune");
+  fs::create_directories(dir);
+  std::ofstream(dir / "simulation.csv") << "t,x,y,psi,u,v,r\nold\n";
+  std::ofstream(dir / "steady_turns.csv") << "old\n";
+  const auto before = folder_contents(dir);
+  for (const char* bad : {"25", "0", "-1", "nan"}) {
+    const CliRun r =
+        run_cli(fmt::format("report --no-plots --tune-target {} --out-dir {}", bad, dir.string()));
+    EXPECT_EQ(r.code, 2) << bad << ": " << r.err;
+    EXPECT_EQ(lines(r.err), 1u) << r.err;
+    EXPECT_NE(r.err.find("--tune-target"), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty());
+  }
+  EXPECT_EQ(folder_contents(dir), before);
+  const CliRun t = run_cli("report --no-plots --gnuplot-timeout 0 --out-dir " + dir.string());
+  EXPECT_EQ(t.code, 2);
+  EXPECT_EQ(lines(t.err), 1u) << t.err;
+  EXPECT_NE(t.err.find("--gnuplot-timeout"), std::string::npos) << t.err;
+  EXPECT_EQ(folder_contents(dir), before);
+  const std::string staging_prefix = fmt::format(".{}.", dir.filename().string());
+  for (const auto& e : fs::directory_iterator(dir.parent_path()))  // no staging folder
+    EXPECT_NE(e.path().filename().string().rfind(staging_prefix, 0), 0u) << e.path();
+  fs::remove_all(dir);
+}
+
+TEST(ReportCliModes, HangingGnuplotIsKilledWithOneWarning) {
+  // A gnuplot that never exits: each run is killed after --gnuplot-timeout, the rest is not
+  // run, one warning says so, and the page is written with the figures as data only.
+  const fs::path dir = fresh("hang");
+  const fs::path bin = fresh("hang_bin");
+  fs::create_directories(bin);
+  std::ofstream(bin / "gnuplot") << "#!/bin/sh\nsleep 60\n";
+  fs::permissions(bin / "gnuplot", fs::perms::owner_all);
+  const auto t0 = std::chrono::steady_clock::now();
+  const CliRun r = run_cli("report --gnuplot-timeout 1 --out-dir " + dir.string(),
+                           "env PATH=" + bin.string() + ":/usr/bin:/bin");
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_LT(seconds, 30.0);
+  std::size_t warnings = 0;
+  for (std::size_t at = r.err.find("warning: "); at != std::string::npos;
+       at = r.err.find("warning: ", at + 1))
+    ++warnings;
+  EXPECT_EQ(warnings, 1u) << r.err;
+  EXPECT_NE(r.err.find("warning: gnuplot timed out: 9 of 9 figures not drawn (gnuplot killed "
+                       "after 1 s)"),
+            std::string::npos)
+      << r.err;
+  const json j = json::parse(read_all(dir / "report.json"));
+  for (const auto& f : j["figures"]) EXPECT_EQ(f["status"], "timed out") << f["name"];
+  EXPECT_EQ(j["warnings"].size(), 1u);
+  const std::string html = read_all(dir / "index.html");
+  EXPECT_TRUE(img_sources(html).empty());
+  EXPECT_NE(html.find("gnuplot timed out"), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir / "stability_map.gp"));
+  fs::remove_all(dir);
+  fs::remove_all(bin);
 }

@@ -1,0 +1,59 @@
+// The report's figures and CSV tables, from the ReportData.
+#include <fmt/format.h>
+
+#include "report_sections.h"
+#include "shipstab/plots/builders.h"
+
+namespace shipstab::plots::detail {
+
+namespace an = shipstab::analysis;
+
+std::vector<Figure> report_figures(const report::ReportData& d) {
+  std::vector<Figure> figures;
+  const an::CriticalSpeedResult& crit = d.critical.numeric;
+  figures.push_back(eigenvalue_locus_figure(d.eigen_sweep.sweep, crit));
+  figures.push_back(max_real_figure(d.eigen_sweep.sweep, d.eigen_sweep.closed_form_max_real, crit));
+  if (d.stability_map) figures.push_back(stability_map_figure(d.stability_map->map));
+  std::vector<TurnBranch> branches;
+  std::vector<PivotCurve> pivots;
+  for (const auto& t : d.turns.speeds) {
+    branches.push_back(t.curve);
+    pivots.push_back(t.pivot);
+  }
+  figures.push_back(turn_branches_figure(branches, d.critical.u_ref));
+  figures.push_back(pivot_figure(pivots));
+  const report::SimulationSection& sim = d.simulation;
+  if (sim.run && !sim.result.samples.empty()) {
+    const SimulationInput& in = sim.scenario.input;
+    figures.push_back(trajectory_figure(sim.result, in.force));
+    figures.push_back(time_series_figure(sim.result, in.current, in.force, sim.clip_x_p));
+  }
+  const report::TuningSection& tune = d.tuning;
+  if (tune.tuned_vessel_valid) {
+    figures.push_back(tune_history_figure(tune.result));
+    figures.push_back(tune_threshold_figure(d.eigen_sweep.sweep, tune.tuned_sweep,
+                                            tune.target_u_crit, tune.tuned_u_crit));
+  }
+  return figures;
+}
+
+std::string simulation_csv(const SimulationResult& result) {
+  std::string csv = "t,x,y,psi,u,v,r,F_u,F_v,F_r\n";
+  for (const auto& s : result.samples)
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", s.t, s.p(0), s.p(1), s.p(2), s.nu(0),
+                       s.nu(1), s.nu(2), s.force(0), s.force(1), s.force(2));
+  return csv;
+}
+
+std::string steady_turns_csv(const report::TurnSection& turns) {
+  std::string csv = "u,r,v,F_u,F_r,x_p,max_real_sway_yaw,stable_sway_yaw\n";
+  for (const auto& t : turns.speeds)
+    for (const auto& e : t.curve.points)
+      csv +=
+          fmt::format("{},{},{},{},{},{},{},{}\n", t.u, e.nu(2), e.nu(1), e.force(0), e.force(2),
+                      e.pivot_point ? fmt::format("{}", *e.pivot_point) : "nan",
+                      e.max_real_sway_yaw, e.stability_sway_yaw == an::Stability::kStable ? 1 : 0);
+  return csv;
+}
+
+}  // namespace shipstab::plots::detail

@@ -1,0 +1,246 @@
+// report.json: one function per section of the ReportData (the same numbers as the page, at
+// full precision; a non-finite number is written as null, decided here, not left to nlohmann).
+#include <cmath>
+
+#include "report_sections.h"
+
+namespace shipstab::plots::detail {
+
+using nlohmann::json;
+namespace an = shipstab::analysis;
+
+namespace {
+
+json jnum(double v) {
+  return std::isfinite(v) ? json(v) : json(nullptr);
+}
+json jopt(const std::optional<double>& v) {
+  return v ? jnum(*v) : json(nullptr);
+}
+json matrix_json(const Mat3& m) {
+  json a = json::array();
+  for (int i = 0; i < 3; ++i) a.push_back({m(i, 0), m(i, 1), m(i, 2)});
+  return a;
+}
+json vec_json(const Vec3& v) {
+  return {v(0), v(1), v(2)};
+}
+
+json vessel_json(const report::ReportData& d) {
+  const VesselSpec& spec = d.spec;
+  const Vessel& vessel = d.vessel;
+  json jv;
+  jv["name"] = spec.name;
+  jv["source"] = spec.source;
+  jv["drag_law"] = std::string(to_string(spec.drag_law));
+  jv["form"] = spec.is_idealized() ? "idealized" : "general";
+  for (const auto& key : parameter_names(spec))
+    jv["parameters"][key] = jnum(get_parameter(spec, key));
+  jv["mass_matrix"] = matrix_json(vessel.mass_matrix());
+  jv["rigid_body_mass"] = matrix_json(vessel.rigid_body_mass());
+  jv["added_mass"] = matrix_json(vessel.added_mass());
+  jv["linear_damping"] = matrix_json(vessel.linear_damping());
+  jv["quadratic_damping"] = vec_json(vessel.quadratic_damping());
+  jv["cubic_damping"] = vec_json(vessel.cubic_damping());
+  return jv;
+}
+
+json critical_speed_json(const report::CriticalSpeedSection& c) {
+  const an::CriticalSpeedResult& crit = c.numeric;
+  return {{"status", std::string(an::to_string(crit.status))},
+          {"kind", std::string(an::to_string(crit.kind))},
+          {"numeric", jopt(crit.u_crit)},
+          {"closed_form", jopt(c.closed_form)},
+          {"note_stated", report::kNoteStatedCriticalSpeed},
+          {"iterations", crit.iterations},
+          {"evaluations", crit.evaluations},
+          {"residual", jnum(crit.residual)},
+          {"message", crit.message}};
+}
+
+json eigenvalues_json(const std::vector<report::EigenvalueRow>& rows) {
+  json out = json::array();
+  for (const auto& row : rows) {
+    json je;
+    je["u0"] = row.u0;
+    je["closed_form"] =
+        row.closed_form ? json{(*row.closed_form)[0], (*row.closed_form)[1]} : json(nullptr);
+    je["numeric"] = json::array();
+    for (const auto& l : row.numeric) je["numeric"].push_back({{"re", l.real()}, {"im", l.imag()}});
+    je["max_real"] = row.max_real;
+    out.push_back(je);
+  }
+  return out;
+}
+
+json note_checks_json(const std::vector<report::NoteCheck>& checks) {
+  json out = json::array();
+  for (const auto& c : checks)
+    out.push_back({{"quantity", c.quantity},
+                   {"equation", c.equation},
+                   {"note", jnum(c.note)},
+                   {"computed", jnum(c.computed)},
+                   {"unit", c.unit},
+                   {"how", c.how}});
+  return out;
+}
+
+json stability_map_json(const report::StabilityMapSection& s) {
+  json tn = json::array();
+  for (const auto& t : s.threshold_numeric)
+    tn.push_back({{"a22_ratio", t.a22_ratio},
+                  {"u_crit", jnum(t.u_crit)},
+                  {"status", std::string(an::to_string(t.status))}});
+  return {{"u0", s.map.u0},
+          {"a22_ratio", s.map.a22_ratio},
+          {"threshold_closed_form", s.threshold_closed_form},
+          {"threshold_numeric", tn},
+          {"sweep_points", s.sweep_points}};
+}
+
+json fold_json(const an::Fold& f) {
+  return {{"r", f.equilibrium.nu(2)},
+          {"v", f.equilibrium.nu(1)},
+          {"F_r", f.equilibrium.force(2)},
+          {"F_u", f.equilibrium.force(0)},
+          {"x_p", jopt(f.equilibrium.pivot_point)},
+          {"s", f.s},
+          {"tangent_fr", f.tangent_fr},
+          {"located", f.located},
+          {"iterations", f.iterations},
+          {"before", std::string(an::to_string(f.before))},
+          {"after", std::string(an::to_string(f.after))}};
+}
+
+json steady_turns_json(const report::TurnSection& turns) {
+  json out = json::array();
+  for (const auto& t : turns.speeds) {
+    const an::BranchResult& br = t.branch;
+    json jb;
+    jb["u"] = t.u;
+    jb["status"] = std::string(an::to_string(br.status));
+    jb["steps"] = br.steps;
+    jb["rejected_steps"] = br.rejected_steps;
+    jb["corrector_iterations"] = br.corrector_iterations;
+    jb["max_residual"] = jnum(br.max_residual);
+    jb["message"] = br.message;
+    jb["points"] = br.points.size();
+    jb["r_range"] = {-turns.r_max, turns.r_max};
+    jb["stable_points"] = t.stable_points;
+    jb["folds"] = json::array();
+    for (const auto& f : br.folds) jb["folds"].push_back(fold_json(f));
+    jb["loop_width"] = jopt(br.loop_width);
+    jb["straight_max_real"] = t.straight_max_real;
+    out.push_back(jb);
+  }
+  return out;
+}
+
+json pivot_json(const report::TurnSection& turns) {
+  json out = json::array();
+  for (const auto& t : turns.speeds)
+    out.push_back({{"u", t.u},
+                   {"eq27", t.curve.linear_pivot},
+                   {"r", t.small_r},
+                   {"steady_turn", jnum(t.small_r_pivot)},
+                   {"status", std::string(an::to_string(t.small_r_status))}});
+  return out;
+}
+
+json simulation_json(const report::SimulationSection& s) {
+  json js;
+  js["scenario"] = s.scenario.name;
+  if (!s.run) {
+    js["status"] = "not run";
+    return js;
+  }
+  const SimulationResult& res = s.result;
+  js["status"] = std::string(to_string(res.status));
+  js["steps"] = res.steps;
+  js["rejected_steps"] = res.rejected_steps;
+  js["final_time"] = res.final_time;
+  js["message"] = res.message;
+  if (!res.samples.empty()) {
+    const Sample& last = res.samples.back();
+    js["initial_u"] = s.scenario.input.nu0(0);
+    js["final"] = {{"t", last.t},     {"x", last.p(0)},  {"y", last.p(1)}, {"psi", last.p(2)},
+                   {"u", last.nu(0)}, {"v", last.nu(1)}, {"r", last.nu(2)}};
+  }
+  return js;
+}
+
+json tuning_json(const report::TuningSection& s) {
+  const an::TuneResult& tr = s.result;
+  json jt;
+  jt["target_u_crit"] = s.target_u_crit;
+  jt["status"] = std::string(an::to_string(tr.status));
+  jt["nlopt_result"] = tr.nlopt_result;
+  jt["algorithm"] = tr.algorithm;
+  jt["evaluations"] = tr.evaluations;
+  jt["objective"] = jnum(tr.objective);
+  jt["message"] = tr.message;
+  for (const auto& p : tr.parameters)
+    jt["parameters"].push_back({{"key", p.key},
+                                {"initial", p.initial},
+                                {"value", p.value},
+                                {"lower", p.lower},
+                                {"upper", p.upper},
+                                {"at_bound", p.at_bound}});
+  if (s.tuned_vessel_valid) {
+    jt["tuned_u_crit"] = jopt(s.tuned_u_crit);
+    jt["tuned_u_crit_closed_form"] = jopt(s.tuned_u_crit_closed_form);
+  }
+  return jt;
+}
+
+json gnuplot_json(const RenderSummary& render, bool plots_requested) {
+  return {{"found", render.gnuplot.has_value()},
+          {"path", render.gnuplot ? render.gnuplot->string() : ""},
+          {"plots_requested", plots_requested},
+          {"message", render.message},
+          {"rendered", render.rendered},
+          {"processes", render.processes},
+          {"seconds", render.seconds}};
+}
+
+json figures_json(const std::vector<Figure>& figures, const RenderSummary& render) {
+  json out = json::array();
+  auto file = [](const std::filesystem::path& p) { return p.empty() ? "" : p.filename().string(); };
+  for (std::size_t i = 0; i < figures.size(); ++i) {
+    const FigureOutput& fo = render.figures[i];
+    out.push_back({{"name", figures[i].name},
+                   {"title", figures[i].title},
+                   {"status", std::string(to_string(fo.status))},
+                   {"message", fo.message},
+                   {"png", file(fo.png)},
+                   {"svg", file(fo.svg)},
+                   {"dat", file(fo.dat)},
+                   {"gp", file(fo.gp)}});
+  }
+  return out;
+}
+
+}  // namespace
+
+json report_json(const ReportPage& page) {
+  const report::ReportData& d = page.data;
+  json j;
+  j["shipstab_version"] = std::string(shipstab_version());
+  j["command_line"] = page.options.command_line;
+  j["vessel"] = vessel_json(d);
+  j["critical_speed"] = critical_speed_json(d.critical);
+  j["eigenvalues"] = eigenvalues_json(d.eigenvalues);
+  j["note_checks"] = note_checks_json(d.note_checks);
+  if (d.stability_map) j["stability_map"] = stability_map_json(*d.stability_map);
+  j["steady_turns"] = steady_turns_json(d.turns);
+  j["pivot"] = pivot_json(d.turns);
+  j["simulation"] = simulation_json(d.simulation);
+  j["tuning"] = tuning_json(d.tuning);
+  j["gnuplot"] = gnuplot_json(page.render, page.options.plots);
+  j["figures"] = figures_json(page.figures, page.render);
+  j["warnings"] = page.warnings;
+  j["seconds"] = page.seconds;
+  return j;
+}
+
+}  // namespace shipstab::plots::detail

@@ -1,0 +1,400 @@
+#include "shipstab/report/report_data.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "shipstab/analysis/pivot.h"
+#include "shipstab/analysis/sweep.h"
+#include "shipstab/report/embedded/note_example_toml.h"
+#include "shipstab/scenario.h"
+
+namespace shipstab::report {
+
+namespace an = shipstab::analysis;
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// The tune options of the report's tuning example.
+an::TuneOptions tune_options() {
+  an::TuneOptions o;
+  o.max_evaluations = 400;
+  return o;
+}
+
+// Progress lines and warnings of one compute_report_data run.
+struct Log {
+  const ReportDataOptions& options;
+  std::vector<std::string>& warnings;
+  void progress(const std::string& line) const {
+    if (options.progress) options.progress(line);
+  }
+  void warn(std::string w) const {
+    progress("warning: " + w);
+    warnings.push_back(std::move(w));
+  }
+};
+
+// Eigenvalues about straight motion over u0 in [u_lo, u_hi] (n speeds) by analysis::sweep.
+EigenSweep eigen_sweep(const VesselSpec& spec, double u_lo, double u_hi, long n) {
+  an::SweepOptions o;
+  o.u_min = u_lo;
+  o.u_max = u_hi;
+  o.n_u = n;
+  o.subsystem = an::Subsystem::kSwayYaw;
+  EigenSweep s;
+  const auto count = static_cast<std::size_t>(an::eigenvalue_count(o.subsystem));
+  for (const an::SweepPoint& p : an::sweep(spec, o)) {  // descending real part per point
+    s.u0.push_back(p.u0);
+    s.eigenvalues.emplace_back(p.eigenvalues.begin(),
+                               p.eigenvalues.begin() + static_cast<std::ptrdiff_t>(count));
+    s.max_real.push_back(p.max_real);
+  }
+  return s;
+}
+
+// The speed axis of every speed sweep of the report: (0, u_max].
+constexpr double kSweepUMin = 0.05;
+constexpr long kSweepN = 160;
+
+CriticalSpeedSection critical_speed_section(const Vessel& vessel, const Log& log) {
+  CriticalSpeedSection c;
+  c.numeric = an::critical_speed(vessel);
+  c.closed_form = an::critical_speed_closed_form(vessel);
+  if (!c.numeric.usable()) log.warn("critical speed: " + c.numeric.brief_report());
+  if (c.numeric.usable() && c.numeric.u_crit) {
+    c.u_ref = *c.numeric.u_crit;
+  } else if (c.closed_form) {
+    c.u_ref = *c.closed_form;
+  } else {
+    c.u_ref = an::critical_speed_closed_form(Vessel()).value_or(kNaN);
+    log.warn(fmt::format(
+        "no critical speed: the eigenvalue table and the turn speeds are placed around the "
+        "note's ship's u_crit = {:.6g} m/s (eq. 24 at L = 100 m)",
+        c.u_ref));
+  }
+  return c;
+}
+
+std::vector<EigenvalueRow> eigenvalue_rows(const ReportData& d) {
+  std::vector<EigenvalueRow> rows;
+  for (const double u0 : {2.0, 4.0, d.critical.u_ref, 6.0}) {
+    const EigenSweep at = eigen_sweep(d.spec, u0, u0, 1);
+    rows.push_back(EigenvalueRow{u0, an::sway_yaw_eigenvalues_closed_form(d.vessel, u0),
+                                 at.eigenvalues.front(), at.max_real.front()});
+  }
+  return rows;
+}
+
+// The note's §3 formulas, written out here independently of Vessel/derive() (the table checks
+// the model against the note), and the critical speed.
+std::vector<NoteCheck> note_checks(const ReportData& d) {
+  std::vector<NoteCheck> out;
+  const Vessel& vessel = d.vessel;
+  if (d.spec.is_idealized()) {
+    const auto& in = std::get<IdealizedShipInputs>(d.spec.inputs);
+    const double L = in.length, B = in.breadth_ratio * L, D = in.draft_ratio * L;
+    const double rho = in.density;
+    const double m = L * B * D * rho, lr = in.inertia_radius_ratio * L;
+    const double a22 = in.a22_ratio * m;
+    const double d22q = 0.5 * L * D * in.cdy * rho;
+    const double d33q = in.cdy * D * std::pow(L, 4) / 64.0 * rho;
+    const bool default_ship = L == 100.0 && in.breadth_ratio == 0.1 && in.draft_ratio == 0.05;
+    const std::string src = default_ship ? "note, L = 100 m" : "note's formula at this L";
+    out.push_back({"rigid-body mass m", "§3.1 m = L B D ρ", m, vessel.mass(), "kg", src});
+    out.push_back(
+        {"yaw inertia m l_r²", "§3.1", m * lr * lr, vessel.rigid_body_mass()(2, 2), "kg m²", src});
+    out.push_back({"a22", "§3.1 a22 = 0.3 m", a22, vessel.added_mass()(1, 1), "kg", src});
+    out.push_back({"a33", "§3.1 a33 = a22 l_r²",
+                   in.a33_ratio ? *in.a33_ratio * m * lr * lr : a22 * lr * lr,
+                   vessel.added_mass()(2, 2), "kg m²", src});
+    out.push_back({"d22q", "eq. (10)", d22q, vessel.quadratic_damping()(1), "kg/m", src});
+    out.push_back({"d33q", "eq. (11)", d33q, vessel.quadratic_damping()(2), "kg m²", src});
+    out.push_back({"d22 = d22q v0", "eq. (12)", d22q * in.v_ref, vessel.linear_damping()(1, 1),
+                   "N s/m", src});
+    out.push_back({"d33 = d33q r0", "eq. (12)", d33q * in.r_ref, vessel.linear_damping()(2, 2),
+                   "N m s", src});
+  }
+  const CriticalSpeedSection& c = d.critical;
+  out.push_back(
+      {"critical speed u_crit (closed form)", "eq. (24)", kNoteStatedCriticalSpeed,
+       c.closed_form.value_or(kNaN), "m/s",
+       fmt::format("note states {} (2 decimals) for L = 100 m", kNoteStatedCriticalSpeed)});
+  out.push_back({"critical speed u_crit (numerical root)", "max Re λ(u) = 0",
+                 c.closed_form.value_or(kNaN), c.numeric.u_crit.value_or(kNaN), "m/s",
+                 fmt::format("TOMS 748, {} iterations, residual {:.2e} 1/s", c.numeric.iterations,
+                             c.numeric.residual)});
+  return out;
+}
+
+EigenSweepSection eigen_sweep_section(const ReportData& d) {
+  EigenSweepSection s;
+  s.u_max = std::max(8.0, 1.6 * d.critical.u_ref);
+  s.sweep = eigen_sweep(d.spec, kSweepUMin, s.u_max, kSweepN);
+  for (const double u0 : s.sweep.u0) {
+    const auto cf = an::sway_yaw_eigenvalues_closed_form(d.vessel, u0);
+    if (!cf) {
+      s.closed_form_max_real.clear();
+      break;
+    }
+    s.closed_form_max_real.push_back((*cf)[0]);
+  }
+  return s;
+}
+
+// Eq. (23) at equality, d22 d33 = m11 (a22 − a11) u0², solved for a22/m:
+// a22/m = a11/m + d22 d33 / (m m11 u0²) (d22, d33, m11 do not depend on a22 for the idealized
+// ship).
+double a22_ratio_threshold(const Vessel& vessel, double a11_ratio, double u0) {
+  const double m = vessel.mass(), m11 = vessel.mass_matrix()(0, 0);
+  const double d22 = vessel.linear_damping()(1, 1), d33 = vessel.linear_damping()(2, 2);
+  return a11_ratio + d22 * d33 / (m * m11 * u0 * u0);
+}
+
+StabilityMapSection stability_map_section(const ReportData& d) {
+  const auto& in = std::get<IdealizedShipInputs>(d.spec.inputs);
+  StabilityMapSection s;
+  StabilityMap& map = s.map;
+  map.vessel_a22_ratio = in.a22_ratio;
+  const long nu = 41, na = 41;
+  const double u_lo = 0.25, u_hi = d.eigen_sweep.u_max;
+  const double a_lo = 0.02, a_hi = std::max(0.8, 1.5 * in.a22_ratio);
+  an::SweepOptions so;
+  so.u_min = u_lo;
+  so.u_max = u_hi;
+  so.n_u = nu;
+  so.subsystem = an::Subsystem::kSwayYaw;
+  so.parameters = {an::ParameterAxis{"added_mass.a22_ratio", a_lo, a_hi, na}};
+  // Grid order of sweep.h: the a22/m axis outer, u0 inner = the map's row-major layout.
+  const auto points = an::sweep(d.spec, so);
+  s.sweep_points = points.size();
+  for (long i = 0; i < nu; ++i) map.u0.push_back(an::grid_value(u_lo, u_hi, nu, i));
+  for (long j = 0; j < na; ++j) map.a22_ratio.push_back(an::grid_value(a_lo, a_hi, na, j));
+  for (const auto& pt : points) map.max_real.push_back(pt.max_real);
+  for (const double u0 : map.u0) {
+    const double t = a22_ratio_threshold(d.vessel, in.a11_ratio, u0);
+    s.threshold_closed_form.push_back(t);
+    map.threshold_closed_form.push_back(t > a_hi ? kNaN : t);
+  }
+  // The numerical threshold: analysis::critical_speed of the vessel at each a22/m row.
+  for (const double ratio : map.a22_ratio) {
+    VesselSpec sj = d.spec;
+    set_parameter(sj, "added_mass.a22_ratio", ratio);
+    const auto cj = an::critical_speed(Vessel(sj));
+    const double uc = cj.usable() && cj.u_crit ? *cj.u_crit : kNaN;
+    s.threshold_numeric.push_back({ratio, uc, cj.status});
+    map.threshold_numeric_u0.push_back(uc >= u_lo && uc <= u_hi ? uc : kNaN);
+  }
+  return s;
+}
+
+// The steady-turn branch at fixed surge speed u by pseudo-arclength continuation, |r| <= r_max.
+an::BranchResult turn_branch(const Vessel& v, double u, double r_max) {
+  an::BranchOptions o;
+  o.mode = an::BranchMode::kFixedSpeed;
+  o.u = u;
+  o.r_max = r_max;
+  o.initial_step = 0.004;  // [-] scaled arclength: smooth curves for the figure
+  o.max_step = 0.004;      // (defaults 0.02, 0.1)
+  return an::continue_branch(v, Current{}, o);
+}
+
+TurnBranch to_turn_branch(const Vessel& v, double u, const an::BranchResult& br) {
+  TurnBranch b;
+  b.u = u;
+  b.linear_pivot = an::pivot_point_linear(v, u);
+  // The located folds are inserted into the curve at their arclength, so it passes through them.
+  std::size_t k = 0;
+  for (const auto& p : br.points) {
+    for (; k < br.folds.size() && br.folds[k].s < p.s; ++k)
+      b.points.push_back(br.folds[k].equilibrium);
+    b.points.push_back(p.equilibrium);
+  }
+  for (; k < br.folds.size(); ++k) b.points.push_back(br.folds[k].equilibrium);
+  for (const auto& f : br.folds) b.folds.push_back(f.equilibrium);
+  return b;
+}
+
+// Pivot point of the steady turns at u for r in [−r_max, r_max] \ {0} (n per side), by
+// analysis::pivot_along_turns.
+PivotCurve pivot_curve(const Vessel& v, double u, double r_max, int n, const Log& log) {
+  PivotCurve c;
+  c.u = u;
+  c.linear_pivot = an::pivot_point_linear(v, u);
+  std::string problem;
+  for (const double side : {-1.0, 1.0}) {
+    const auto fam = an::pivot_along_turns(v, Current{}, u, side * r_max, n);
+    if (!fam.usable())
+      problem = fmt::format("pivot point along steady turns, u = {} m/s: {}", u, fam.message);
+    if (side < 0)
+      c.points.insert(c.points.end(), fam.points.rbegin(), fam.points.rend());
+    else
+      c.points.insert(c.points.end(), fam.points.begin(), fam.points.end());
+  }
+  if (!problem.empty()) log.warn(problem);
+  return c;
+}
+
+// Branches at every turn speed over |r| <= r_max (analysis::continue_branch), then zoomed on
+// the hysteresis loop (3x the largest fold yaw rate) when there are folds; sets r_max.
+std::vector<an::BranchResult> turn_branches(const Vessel& vessel, const std::vector<double>& speeds,
+                                            double& r_max) {
+  auto run = [&](double rm) {
+    std::vector<an::BranchResult> out;
+    for (const double u : speeds) out.push_back(turn_branch(vessel, u, rm));
+    return out;
+  };
+  std::vector<an::BranchResult> results = run(r_max);
+  double r_fold = 0.0;
+  for (const auto& br : results)
+    for (const auto& f : br.folds) r_fold = std::max(r_fold, std::abs(f.equilibrium.nu(2)));
+  if (r_fold > 0 && 3 * r_fold < r_max) {
+    r_max = 3 * r_fold;
+    results = run(r_max);
+  }
+  return results;
+}
+
+TurnSpeed turn_speed(const Vessel& vessel, double u, an::BranchResult br, double r_max,
+                     const Log& log) {
+  TurnSpeed t;
+  t.u = u;
+  if (!br.usable()) log.warn(fmt::format("branch at u = {} m/s: {}", u, br.brief_report()));
+  t.curve = to_turn_branch(vessel, u, br);
+  t.branch = std::move(br);
+  for (const auto& e : t.curve.points)
+    t.stable_points += e.stability_sway_yaw == an::Stability::kStable;
+  t.straight_max_real = an::max_real_eigenvalue(vessel, u, an::Subsystem::kSwayYaw);
+  // Pivot point: the curve x_p(r) for the figure, and the check at small r, where eq. (27)
+  // is the r → 0 limit (analysis::pivot_along_turns with n = 1: r = 1e-6 rad/s).
+  t.pivot = pivot_curve(vessel, u, r_max, 80, log);
+  t.small_r = 1e-6;
+  const auto small = an::pivot_along_turns(vessel, Current{}, u, t.small_r, 1);
+  t.small_r_pivot = small.usable() && !small.points.empty() ? small.points[0].x_p : kNaN;
+  t.small_r_status = small.status;
+  return t;
+}
+
+TurnSection turn_section(ReportData& d, const Log& log) {
+  const double u_ref = d.critical.u_ref;
+  const std::vector<double> speeds = {0.5 * u_ref, 0.8 * u_ref, 1.15 * u_ref, 1.4 * u_ref};
+  TurnSection s;
+  s.r_max = 0.6 * d.eigen_sweep.u_max / characteristic_length(d.vessel);
+  std::vector<an::BranchResult> branches = turn_branches(d.vessel, speeds, s.r_max);
+  for (std::size_t k = 0; k < speeds.size(); ++k) {
+    const TurnSpeed& t = s.speeds.emplace_back(
+        turn_speed(d.vessel, speeds[k], std::move(branches[k]), s.r_max, log));
+    d.note_checks.push_back({fmt::format("pivot point x_p at u = {:.3g} m/s, small r", t.u),
+                             "eq. (27)", t.curve.linear_pivot, t.small_r_pivot, "m",
+                             "steady turn at r = 1e-6 rad/s (eq. 27 is the r → 0 limit)"});
+  }
+  return s;
+}
+
+SimulationSection simulation_section(const ReportData& d, const Scenario& scenario,
+                                     const Log& log) {
+  SimulationSection s;
+  s.scenario = scenario;
+  const an::CriticalSpeedResult& crit = d.critical.numeric;
+  const std::optional<double> u_crit =
+      crit.usable() && crit.u_crit ? crit.u_crit : std::optional<double>{};
+  s.run = apply_scenario_flags(d.vessel, u_crit, s.scenario);
+  s.clip_x_p = 3 * characteristic_length(d.vessel);
+  if (!s.run) {
+    log.warn("simulation: start_at_critical_speed but no critical speed");
+    return s;
+  }
+  s.result = simulate(d.vessel, s.scenario.input, s.scenario.options);
+  if (!s.result.ok()) log.warn("simulation: " + s.result.brief_report());
+  return s;
+}
+
+TuningSection tuning_section(const ReportData& d, double target, const Log& log) {
+  TuningSection s;
+  s.target_u_crit = target;
+  an::TuneTargets targets;
+  targets.critical_speed = an::CriticalSpeedTarget{target, 1.0};
+  s.result = an::tune(d.spec, {an::FreeParameter{"a22"}}, targets, tune_options());
+  if (s.result.status != an::TuneStatus::kInvalid) {
+    try {
+      const Vessel tv(s.result.spec);
+      const auto tc = an::critical_speed(tv);
+      if (tc.usable()) s.tuned_u_crit = tc.u_crit;
+      s.tuned_u_crit_closed_form = an::critical_speed_closed_form(tv);
+      s.tuned_sweep = eigen_sweep(s.result.spec, kSweepUMin, d.eigen_sweep.u_max, kSweepN);
+      s.tuned_vessel_valid = true;
+    } catch (const InvalidInput& e) {
+      log.warn(std::string("tuned vessel invalid: ") + e.what());
+    }
+  }
+  if (!s.result.usable()) log.warn("tuning: " + s.result.brief_report());
+  return s;
+}
+
+}  // namespace
+
+std::array<double, 2> tune_target_range() {
+  const an::CriticalSpeedOptions& range = tune_options().critical_speed;
+  return {range.u_min, range.u_max};
+}
+
+std::optional<std::string> invalid_options(const ReportDataOptions& options) {
+  const auto [lo, hi] = tune_target_range();
+  const double t = options.tune_target_u_crit;
+  if (!(std::isfinite(t) && t > lo && t < hi))
+    return fmt::format(
+        "tune target: the critical speed must be inside the search range ({}, {}) m/s, got {}", lo,
+        hi, t);
+  if (options.scenario) {
+    std::string why;
+    if (!options.scenario->options.is_valid(&why)) return "scenario: " + why;
+  }
+  return std::nullopt;
+}
+
+Scenario note_example_scenario() {
+  return parse_scenario(embedded::kNoteExampleToml,
+                        "data/scenarios/note_example.toml (built into shipstab)");
+}
+
+double characteristic_length(const Vessel& vessel) {
+  if (vessel.spec().is_idealized())
+    return std::get<IdealizedShipInputs>(vessel.spec().inputs).length;
+  return 4.0 * std::sqrt(vessel.rigid_body_mass()(2, 2) / vessel.mass());
+}
+
+ReportData compute_report_data(const VesselSpec& spec, const ReportDataOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (const auto why = invalid_options(options)) throw InvalidInput(*why);
+  ReportData d{spec, Vessel(spec)};
+  const Log log{options, d.warnings};
+  log.progress("vessel parameters");
+  log.progress("critical speed and eigenvalues");
+  d.critical = critical_speed_section(d.vessel, log);
+  d.eigenvalues = eigenvalue_rows(d);
+  d.note_checks = note_checks(d);
+  log.progress("eigenvalue sweep");
+  d.eigen_sweep = eigen_sweep_section(d);
+  if (spec.is_idealized()) {
+    log.progress("stability map u0 x a22/m");
+    d.stability_map = stability_map_section(d);
+  } else {
+    log.warn("stability map over a22/m: only for the idealized ship (general vessel given)");
+  }
+  log.progress("steady-turn branches and pivot point");
+  d.turns = turn_section(d, log);
+  log.progress("example simulation");
+  d.simulation =
+      simulation_section(d, options.scenario ? *options.scenario : note_example_scenario(), log);
+  log.progress(fmt::format("tuning a22 for u_crit = {} m/s (NLopt)", options.tune_target_u_crit));
+  d.tuning = tuning_section(d, options.tune_target_u_crit, log);
+  d.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return d;
+}
+
+}  // namespace shipstab::report
