@@ -93,12 +93,13 @@ std::string command_line(const ReportArgs& a) {
   return cmd;
 }
 
-// Makes (and removes) the report's staging folder: --out-dir fails here, not after the work.
+// Makes (and removes) the report's staging folder: a folder that cannot be made fails here
+// (exit 1, as a write failure), not after the work.
 void probe_out_dir(const std::string& out_dir) {
   try {
     const plots::StagingFolder probe(out_dir);
   } catch (const InvalidInput& e) {
-    throw UsageError(fmt::format("--out-dir {}", e.what()));
+    throw InvalidInput(fmt::format("--out-dir {}", e.what()));
   }
 }
 
