@@ -284,7 +284,7 @@ TurnSection turn_section(ReportData& d, const Log& log) {
   const double u_ref = d.critical.u_ref;
   const std::vector<double> speeds = {0.5 * u_ref, 0.8 * u_ref, 1.15 * u_ref, 1.4 * u_ref};
   TurnSection s;
-  s.r_max = 0.6 * d.eigen_sweep.u_max / characteristic_length(d.vessel);
+  s.r_max = 0.6 * d.eigen_sweep.u_max / d.vessel.length();  // r L / u = 0.6 at u_max
   std::vector<an::BranchResult> branches = turn_branches(d.vessel, speeds, s.r_max);
   for (std::size_t k = 0; k < speeds.size(); ++k) {
     const TurnSpeed& t = s.speeds.emplace_back(
@@ -304,7 +304,7 @@ SimulationSection simulation_section(const ReportData& d, const Scenario& scenar
   const std::optional<double> u_crit =
       crit.usable() && crit.u_crit ? crit.u_crit : std::optional<double>{};
   s.run = apply_scenario_flags(d.vessel, u_crit, s.scenario);
-  s.clip_x_p = 3 * characteristic_length(d.vessel);
+  s.clip_x_p = 3 * d.vessel.length();
   if (!s.run) {
     log.warn("simulation: start_at_critical_speed but no critical speed");
     return s;
@@ -360,12 +360,6 @@ std::optional<std::string> invalid_options(const ReportDataOptions& options) {
 Scenario note_example_scenario() {
   return parse_scenario(embedded::kNoteExampleToml,
                         "data/scenarios/note_example.toml (built into shipstab)");
-}
-
-double characteristic_length(const Vessel& vessel) {
-  if (vessel.spec().is_idealized())
-    return std::get<IdealizedShipInputs>(vessel.spec().inputs).length;
-  return 4.0 * std::sqrt(vessel.rigid_body_mass()(2, 2) / vessel.mass());
 }
 
 ReportData compute_report_data(const VesselSpec& spec, const ReportDataOptions& options) {

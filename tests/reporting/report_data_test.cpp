@@ -1,6 +1,5 @@
 // The report's analyses (reporting/src/report_data.cpp): options checked before any work, the
-// built-in note example equal to the shipped file, the length scale, and a vessel without a
-// critical speed.
+// built-in note example equal to the shipped file, and a vessel without a critical speed.
 #include "shipstab/report/report_data.h"
 
 #include <gtest/gtest.h>
@@ -67,17 +66,6 @@ TEST(ReportData, OptionsAreCheckedBeforeAnyWork) {
   o.scenario = bad_scenario;
   ASSERT_TRUE(report::invalid_options(o).has_value());
   EXPECT_EQ(report::invalid_options(o)->rfind("scenario: ", 0), 0u);
-}
-
-TEST(ReportData, CharacteristicLength) {
-  EXPECT_EQ(report::characteristic_length(Vessel(samples::idealized_ship(150.0))), 150.0);
-  // The idealized ship written as a general vessel: 4 sqrt(I_z/m) = 4 l_r = L (l_r = L/4).
-  VesselSpec general = samples::idealized_ship(150.0);
-  general.inputs = to_general(general);
-  EXPECT_NEAR(report::characteristic_length(Vessel(general)), 150.0, 1e-12 * 150.0);
-  const Vessel coupled(samples::coupled_ship());
-  EXPECT_DOUBLE_EQ(report::characteristic_length(coupled),
-                   4.0 * std::sqrt(coupled.rigid_body_mass()(2, 2) / coupled.mass()));
 }
 
 TEST(ReportData, VesselWithoutCriticalSpeedIsReportedNotInvented) {

@@ -49,11 +49,6 @@ std::optional<std::string> invalid_options(const ReportDataOptions& options);
 /// 1800 s long.
 Scenario note_example_scenario();
 
-/// A length scale of the vessel [m]: the idealized ship's L; for a general vessel 4 l_r with
-/// the yaw radius of gyration l_r = sqrt(I_z / m), the note's l_r = L/4 (§3.1) read backwards.
-/// Sets the yaw-rate range of the steady turns (r L / u) and the pivot-point clipping.
-double characteristic_length(const Vessel& vessel);
-
 /// One row of the note's numbers beside the computed values.
 struct NoteCheck {
   std::string quantity{}, equation{};
@@ -122,7 +117,7 @@ struct SimulationSection {
   Scenario scenario{};  ///< with its flags applied (lib/scenario.h)
   bool run{false};      ///< false: start_at_critical_speed without a critical speed
   SimulationResult result{};
-  double clip_x_p{0.0};  ///< pivot-point clipping of the time-series figure [m]
+  double clip_x_p{0.0};  ///< pivot-point clipping of the time-series figure, 3 L [m]
 };
 
 struct TuningSection {
