@@ -445,3 +445,32 @@ TEST(ReportCliModes, HangingGnuplotIsKilledWithOneWarning) {
   fs::remove_all(dir);
   fs::remove_all(bin);
 }
+
+TEST(ReportCliModes, ControlCharactersOfTheVesselNameDoNotReachThePage) {
+  // The vessel file's name (a TOML string with escapes) carries control characters and markup.
+  const fs::path dir = fresh("ctrl");
+  const fs::path base = fresh("ctrl_vessel");
+  fs::create_directories(base);
+  std::string toml =
+      read_all(fs::path(SHIPSTAB_SOURCE_DIR) / "data" / "vessels" / "idealized_ship.toml");
+  const std::regex name_line("(^|\n)name = [^\n]*");
+  toml = std::regex_replace(toml, name_line,
+                            "$1name = \"evil\\u0001\\u001b[2J<img src=x onerror=alert(1)>\\u007f\"",
+                            std::regex_constants::format_first_only);
+  std::ofstream(base / "evil.toml") << toml;
+  const CliRun r = run_cli(fmt::format("report --no-plots --vessel {} --out-dir {}",
+                                       (base / "evil.toml").string(), dir.string()));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string html = read_all(dir / "index.html");
+  for (const char c : html) {
+    const auto b = static_cast<unsigned char>(c);
+    ASSERT_TRUE((b >= 0x20 && b != 0x7f) || c == '\n' || c == '\t') << "raw byte " << int(b);
+  }
+  EXPECT_EQ(html.find("<img src=x"), std::string::npos);
+  EXPECT_NE(html.find("evil\u2401\u241b[2J&lt;img src=x onerror=alert(1)&gt;\u2421"),
+            std::string::npos);
+  const json j = json::parse(read_all(dir / "report.json"));
+  EXPECT_EQ(j["vessel"]["name"], "evil\x01\x1b[2J<img src=x onerror=alert(1)>\x7f");
+  fs::remove_all(dir);
+  fs::remove_all(base);
+}
