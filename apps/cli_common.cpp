@@ -1,110 +1,117 @@
 #include "cli_common.h"
 
 #include <fmt/format.h>
-#include <stdlib.h>
-#include <unistd.h>
 
 #include <charconv>
 #include <cmath>
-#include <filesystem>
-#include <iostream>
 
 #include "shipstab/vessel_io.h"
 
 namespace shipstab::cli {
 
-void add_vessel_options(CLI::App& verb, VesselOptions& options) {
-  verb.add_option(
-      "--vessel", options.file,
-      "Vessel file (TOML); default: the idealized ship of the technical note, L = 100 m");
-  verb.add_option("--set", options.overrides,
-                  "Override one vessel key, KEY=VALUE (repeatable), e.g. length=200 or "
-                  "added_mass.a22_ratio=0.35")
-      ->take_last()
-      ->allow_extra_args(false)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-}
-
-VesselSpec resolve_spec(const VesselOptions& options) {
-  VesselSpec spec = options.file.empty() ? samples::idealized_ship() : load_vessel(options.file);
-  for (const auto& assignment : options.overrides) apply_override(spec, assignment);
-  return spec;
-}
-
-void add_output_options(CLI::App& verb, OutputOptions& options, bool with_json) {
-  verb.add_option("--out", options.out, "Write the result to FILE (atomically) instead of stdout");
-  if (with_json) verb.add_flag("--json", options.json, "Print the summary as JSON");
-}
-
-void check_output_path(const std::string& out, std::string_view flag) {
-  if (out.empty()) return;
-  namespace fs = std::filesystem;
-  const fs::path path(out);
-  std::error_code ec;
-  if (fs::is_directory(path, ec))
-    throw UsageError(fmt::format("{} '{}': is a directory", flag, out));
-  const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
-  if (!fs::is_directory(dir, ec))
-    throw UsageError(fmt::format("{} '{}': folder '{}' does not exist", flag, out, dir.string()));
-  // access(W_OK) says yes to root everywhere (even /proc): create and remove a probe file.
-  std::string probe = (dir / ".shipstab-write-test.XXXXXX").string();
-  const int fd = ::mkstemp(probe.data());
-  if (fd < 0)
-    throw UsageError(fmt::format("{} '{}': folder '{}' is not writable", flag, out, dir.string()));
-  ::close(fd);
-  ::unlink(probe.c_str());
-}
-
-void write_output(const OutputOptions& options, std::string_view content) {
-  if (options.out.empty()) {
-    std::cout << content << std::flush;
-    return;
-  }
-  write_file_atomically(options.out, content);
-}
+// ---- Numbers ---------------------------------------------------------------------------------
 
 double parse_number(std::string_view text, std::string_view flag) {
   double value = 0.0;
   const char* first = text.data();
   const char* last = first + text.size();
   while (first < last && *first == ' ') ++first;
-  if (first < last && *first == '+') ++first;
-  auto [ptr, ec] = std::from_chars(first, last, value);
-  while (ptr < last && *ptr == ' ') ++ptr;
+  while (last > first && last[-1] == ' ') --last;
+  if (first < last && *first == '+' && (last - first == 1 || first[1] != '-')) ++first;
+  const auto [ptr, ec] = std::from_chars(first, last, value, std::chars_format::general);
+  if (ec == std::errc::result_out_of_range && ptr == last && first != last)
+    throw UsageError(
+        fmt::format("{}: '{}' is out of the range of a double (over- or underflow)", flag, text));
   if (ec != std::errc() || ptr != last || first == last)
     throw UsageError(fmt::format("{}: '{}' is not a number", flag, text));
   if (!std::isfinite(value)) throw UsageError(fmt::format("{}: '{}' is not finite", flag, text));
-  return value;
+  return value + 0.0;  // no -0
 }
 
 namespace {
-std::vector<double> parse_list(std::string_view text, std::string_view flag, std::size_t n,
-                               std::string_view names) {
-  std::vector<double> values;
-  std::size_t start = 0;
-  while (true) {
-    const auto comma = text.find(',', start);
-    values.push_back(parse_number(text.substr(start, comma - start), flag));
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
-  if (values.size() != n)
-    throw UsageError(fmt::format("{} '{}': expected {} comma-separated values ({}), got {}", flag,
-                                 text, n, names, values.size()));
-  return values;
+std::string bounds_text(const Bounds& b) {
+  return fmt::format("{}{}, {}]{}{}", b.lo_open ? "(" : "[", num(b.lo), num(b.hi),
+                     b.unit.empty() ? "" : " ", b.unit);
+}
+bool within(double v, const Bounds& b) {
+  return (b.lo_open ? v > b.lo : v >= b.lo) && v <= b.hi;
 }
 }  // namespace
 
-Vec3 parse_vec3(std::string_view text, std::string_view flag) {
-  const auto v = parse_list(text, flag, 3, "3 numbers, SI units, radians");
-  return {v[0], v[1], v[2]};
+double parse_quantity(std::string_view text, std::string_view flag, const Bounds& b) {
+  const double v = parse_number(text, flag);
+  if (!within(v, b))
+    throw UsageError(fmt::format("{} {}: out of range, allowed {}", flag, text, bounds_text(b)));
+  return v;
+}
+
+long parse_count(std::string_view text, std::string_view flag, long min, long max) {
+  // Plain integers exactly (no rounding through double), then integer-valued numbers (1e3).
+  long n = 0;
+  const char* first = text.data();
+  const char* last = first + text.size();
+  if (first < last && *first == '+') ++first;
+  const auto [ptr, ec] = std::from_chars(first, last, n);
+  bool ok = ec == std::errc() && ptr == last && first != last;
+  if (!ok && ec != std::errc::result_out_of_range) {
+    const double v = parse_number(text, flag);
+    ok = v == std::floor(v) && std::abs(v) < 9e18 && v >= static_cast<double>(min) &&
+         v <= static_cast<double>(max);
+    if (ok) n = static_cast<long>(v);
+  }
+  if (!ok || n < min || n > max)
+    throw UsageError(
+        fmt::format("{} {}: must be an integer between {} and {}", flag, text, min, max));
+  return n;
+}
+
+namespace {
+std::vector<std::string_view> split(std::string_view text) {
+  std::vector<std::string_view> parts;
+  std::size_t start = 0;
+  while (parts.size() <= 16) {
+    const auto comma = text.find(',', start);
+    parts.push_back(text.substr(start, comma - start));
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+  return parts;
+}
+}  // namespace
+
+Vec3 parse_vec3(std::string_view text, std::string_view flag, const std::array<Bounds, 3>& b) {
+  const auto parts = split(text);
+  if (parts.size() != 3)
+    throw UsageError(
+        fmt::format("{} '{}': expected 3 comma-separated values (SI units, radians), got {}", flag,
+                    text, parts.size()));
+  Vec3 v;
+  for (int i = 0; i < 3; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    v(i) = parse_number(parts[k], flag);
+    if (!within(v(i), b[k]))
+      throw UsageError(fmt::format("{} '{}': component {} = {} out of range, allowed {}", flag,
+                                   text, i + 1, parts[k], bounds_text(b[k])));
+  }
+  return v;
 }
 
 Current parse_current(std::string_view text, std::string_view flag) {
-  const auto v = parse_list(text, flag, 2, "speed [m/s], direction [rad]");
-  if (v[0] < 0.0)
-    throw UsageError(fmt::format("{} '{}': current speed must be >= 0, got {}", flag, text, v[0]));
-  return Current{v[0], v[1]};
+  const auto parts = split(text);
+  if (parts.size() != 2)
+    throw UsageError(fmt::format(
+        "{} '{}': expected 2 comma-separated values (speed [m/s], direction [rad]), got {}", flag,
+        text, parts.size()));
+  const double speed = parse_number(parts[0], flag), direction = parse_number(parts[1], flag);
+  if (speed < 0.0)
+    throw UsageError(fmt::format("{} '{}': current speed must be >= 0, got {}", flag, text, speed));
+  if (!within(speed, bounds::kSpeed))
+    throw UsageError(fmt::format("{} '{}': current speed out of range, allowed {}", flag, text,
+                                 bounds_text(bounds::kSpeed)));
+  if (!within(direction, bounds::kAngle))
+    throw UsageError(fmt::format("{} '{}': direction out of range, allowed {}", flag, text,
+                                 bounds_text(bounds::kAngle)));
+  return Current{speed, direction};
 }
 
 void check_range(double lo, double hi, std::string_view lo_flag, std::string_view hi_flag) {
@@ -115,14 +122,125 @@ void check_range(double lo, double hi, std::string_view lo_flag, std::string_vie
         fmt::format("{} {} must be less than {} {}", lo_flag, num(lo), hi_flag, num(hi)));
 }
 
-void check_count(long n, std::string_view flag, long min, long max) {
-  if (n < min || n > max)
-    throw UsageError(fmt::format("{} must be between {} and {}, got {}", flag, min, max, n));
+// ---- Vessel ----------------------------------------------------------------------------------
+
+namespace {
+// Absurd-size bounds of the vessel keys: the model's own checks (positive mass, positive
+// definite M, ...) still apply inside them. Zero stays allowed where the model allows it.
+struct KeyBounds {
+  std::string_view key;
+  Bounds bounds;
+};
+constexpr KeyBounds kVesselKeyBounds[] = {
+    {"length", {1e-3, 1e5, "m"}},
+    {"breadth_ratio", {1e-3, 10.0, ""}},
+    {"draft_ratio", {1e-3, 10.0, ""}},
+    {"density", {1e-1, 1e5, "kg/m^3"}},
+    {"inertia_radius_ratio", {1e-3, 10.0, ""}},
+    {"added_mass.a11_ratio", {-100.0, 100.0, ""}},
+    {"added_mass.a22_ratio", {-100.0, 100.0, ""}},
+    {"added_mass.a33_ratio", {-100.0, 100.0, ""}},
+    {"damping.cdx", {-1e3, 1e3, ""}},
+    {"damping.cdy", {-1e3, 1e3, ""}},
+    {"damping.u_ref", {1e-6, 1e3, "m/s"}},
+    {"damping.v_ref", {1e-6, 1e3, "m/s"}},
+    {"damping.r_ref", {1e-9, 100.0, "rad/s"}},
+    {"rigid_body.mass", {1e-3, 1e12, "kg"}},
+    {"rigid_body.iz", {1e-9, 1e22, "kg m^2"}},
+    {"rigid_body.xg", {-1e5, 1e5, "m"}},
+};
+constexpr Bounds kGeneralAddedMass{-1e22, 1e22, ""};
+constexpr Bounds kGeneralDamping{-1e25, 1e25, ""};
+
+void check_key(const VesselSpec& spec, std::string_view key, const std::string& origin) {
+  const auto b = vessel_key_bounds(key);
+  if (!b) return;
+  double v = 0.0;
+  try {
+    v = get_parameter(spec, key);
+  } catch (const InvalidInput&) {
+    return;  // not a key of this form
+  }
+  // Non-positive values of positive keys are left to the model's own message.
+  if (!std::isfinite(v) || (b->lo > 0.0 && v <= 0.0)) return;
+  if (!within(v, *b))
+    throw InvalidInput(fmt::format("{}: key '{}': {} is absurd (allowed {})", origin, key, num(v),
+                                   bounds_text(*b)));
 }
 
-void check_positive(double value, std::string_view flag) {
-  if (!std::isfinite(value) || value <= 0.0)
-    throw UsageError(fmt::format("{} must be > 0, got {}", flag, num(value)));
+const std::vector<std::string>& all_vessel_keys() {
+  static const std::vector<std::string> keys = [] {
+    std::vector<std::string> k;
+    for (const auto& kb : kVesselKeyBounds) k.emplace_back(kb.key);
+    for (const char* m : {"a11", "a12", "a13", "a22", "a23", "a33"})
+      k.push_back(std::string("added_mass.") + m);
+    for (const char* d : {"d11", "d12", "d13", "d21", "d22", "d23", "d31", "d32", "d33", "d11q",
+                          "d22q", "d33q", "d11c", "d22c", "d33c"})
+      k.push_back(std::string("damping.") + d);
+    return k;
+  }();
+  return keys;
+}
+}  // namespace
+
+std::optional<Bounds> vessel_key_bounds(std::string_view key) {
+  for (const auto& kb : kVesselKeyBounds)
+    if (kb.key == key) return kb.bounds;
+  if (key.starts_with("added_mass.a") && !key.ends_with("_ratio")) return kGeneralAddedMass;
+  if (key.starts_with("damping.d")) return kGeneralDamping;
+  return std::nullopt;
+}
+
+void add_vessel_options(CLI::App& verb, VesselOptions& options) {
+  add_file_option(
+      verb, "--vessel", options.file,
+      "Vessel file (TOML); default: the idealized ship of the technical note, L = 100 m");
+  verb.add_option("--set", options.overrides,
+                  "Override one vessel key, KEY=VALUE (repeatable), e.g. length=200 or "
+                  "added_mass.a22_ratio=0.35")
+      ->take_last()
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+}
+
+VesselSpec resolve_spec(const VesselOptions& options) {
+  if (options.overrides.size() > static_cast<std::size_t>(caps::kOverrides))
+    throw UsageError(fmt::format("--set: given {} times, at most {}", options.overrides.size(),
+                                 caps::kOverrides));
+  VesselSpec spec = options.file.empty() ? samples::idealized_ship() : load_vessel(options.file);
+  const std::string origin = options.file.empty() ? "built-in vessel" : options.file;
+  for (const auto& key : all_vessel_keys()) check_key(spec, key, origin);
+  for (const auto& assignment : options.overrides) {
+    apply_override(spec, assignment);
+    const auto eq = assignment.find('=');
+    check_key(spec, std::string_view(assignment).substr(0, eq), "--set '" + assignment + "'");
+  }
+  return spec;
+}
+
+// ---- Output ----------------------------------------------------------------------------------
+
+CLI::Option* add_file_option(CLI::App& verb, const std::string& name, std::string& value,
+                             const std::string& help) {
+  return verb.add_option(name, value, help)
+      ->check(CLI::Validator(
+          [](std::string& s) { return s.empty() ? std::string("empty file name") : std::string(); },
+          "FILE"));
+}
+
+void add_output_options(CLI::App& verb, OutputOptions& options, bool with_json) {
+  add_file_option(verb, "--out", options.out,
+                  "Write the result to FILE (atomically) instead of stdout");
+  if (with_json) verb.add_flag("--json", options.json, "Print the summary as JSON");
+}
+
+std::vector<InputFile> input_files(const VesselOptions& vessel) {
+  if (vessel.file.empty()) return {};
+  return {InputFile{"--vessel", vessel.file}};
+}
+
+void write_output(const OutputOptions& options, std::string_view content) {
+  write_output(options.target(), content);
 }
 
 std::string num(double value) {
@@ -131,12 +249,48 @@ std::string num(double value) {
   return fmt::format("{}", value);  // shortest round-trip representation
 }
 
-std::string json_num(double value) {
-  return std::isfinite(value) ? fmt::format("{}", value) : "null";
+// ---- JSON ------------------------------------------------------------------------------------
+
+Json json_opt(const std::optional<double>& value) {
+  return value ? Json(*value) : Json(nullptr);
 }
 
-std::string json_str(std::string_view text) {
-  return quoted_string(text);
+std::string json_text(const Json& j) {
+  return j.dump(2) + "\n";
+}
+
+namespace {
+bool find_non_finite(const Json& j, std::string& path) {
+  if (j.is_number_float()) return !std::isfinite(j.get<double>());
+  if (j.is_object()) {
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      if (find_non_finite(it.value(), path)) {
+        path = "." + it.key() + path;
+        return true;
+      }
+    }
+  } else if (j.is_array()) {
+    for (std::size_t i = 0; i < j.size(); ++i) {
+      if (find_non_finite(j[i], path)) {
+        path = fmt::format("[{}]{}", i, path);
+        return true;
+      }
+    }
+  }
+  return false;
+}
+}  // namespace
+
+void require_finite(const Json& j, std::string_view what) {
+  std::string path;
+  if (find_non_finite(j, path))
+    throw NumericalFailure(fmt::format("{}: result {} is not finite", what,
+                                       path.empty() ? std::string("value") : path.substr(0)));
+}
+
+void require_finite(double value, std::string_view what) {
+  if (!std::isfinite(value))
+    throw NumericalFailure(fmt::format("{} is not finite ({})", what, num(value)));
 }
 
 }  // namespace shipstab::cli

@@ -1,15 +1,31 @@
 // shipstab — command-line front end. main() only parses and dispatches one function per verb.
 #include <fmt/format.h>
 
-#include <csignal>
 #include <iostream>
 
 #include "cli_common.h"
+#include "output.h"
 #include "shipstab/types.h"
+
+namespace {
+
+int fail(int code, std::string_view prefix, std::string_view what) {
+  shipstab::cli::write_stderr(fmt::format("shipstab: {}{}\n", prefix, shipstab::one_line(what)));
+  return code;
+}
+
+// CLI11 prints --help and its own errors through iostreams: check that they arrived.
+int checked_streams(int code) {
+  std::cout.flush();
+  if (!std::cout) return fail(1, "error: ", "cannot write to stdout");
+  return code;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace shipstab;
-  std::signal(SIGPIPE, SIG_IGN);  // a closed pipe (gnuplot, `| head`) is an error, not a kill
+  cli::init_output_layer();  // signals, umask, fds 0-2 (apps/output.h)
   CLI::App app{
       "shipstab — linearization and stability analysis of 3-DOF ship maneuvering models.\n"
       "SI units and radians everywhere. Exit status: 0 ok, 2 usage error, 1 invalid input or "
@@ -43,19 +59,15 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
+    return checked_streams(code == 0 ? 0 : 2);
   } catch (const cli::UsageError& e) {
-    std::cerr << "shipstab: error: " << e.what() << '\n';
-    return 2;
+    return fail(2, "error: ", e.what());
   } catch (const InvalidInput& e) {
-    std::cerr << "shipstab: error: " << e.what() << '\n';
-    return 1;
+    return fail(1, "error: ", e.what());
   } catch (const NumericalFailure& e) {
-    std::cerr << "shipstab: numerical failure: " << e.what() << '\n';
-    return 1;
+    return fail(1, "numerical failure: ", e.what());
   } catch (const std::exception& e) {
-    std::cerr << "shipstab: error: " << e.what() << '\n';
-    return 1;
+    return fail(1, "error: ", e.what());
   }
-  return 0;
+  return checked_streams(0);
 }
