@@ -2,9 +2,7 @@
 // surge speed (--u) or fixed thrust (--thrust); folds and the hysteresis loop width.
 #include <fmt/format.h>
 
-#include <limits>
 #include <memory>
-#include <optional>
 
 #include "cli_common.h"
 #include "shipstab/analysis/branch.h"
@@ -15,9 +13,32 @@ namespace {
 struct BranchArgs {
   VesselOptions vessel{};
   OutputOptions output{};
-  std::optional<double> u{}, thrust{}, fr_min{}, fr_max{};
-  double r_max{0.1};
+  std::string u{}, thrust{}, fr_min{}, fr_max{}, r_max{"0.1"};
 };
+
+// Every flag, first error first (UsageError naming it), before any work.
+analysis::BranchOptions validate(const BranchArgs& a) {
+  if (a.u.empty() && a.thrust.empty())
+    throw UsageError("branch: give --u U (fixed speed) or --thrust FU");
+  analysis::BranchOptions o;
+  if (!a.u.empty()) {
+    o.mode = analysis::BranchMode::kFixedSpeed;
+    o.u = parse_quantity(a.u, "--u", bounds::kSpeed);
+  } else {
+    o.mode = analysis::BranchMode::kFixedThrust;
+    o.thrust = parse_quantity(a.thrust, "--thrust", bounds::kForce);
+  }
+  if (!a.fr_min.empty()) o.fr_min = parse_quantity(a.fr_min, "--fr-min", bounds::kMoment);
+  if (!a.fr_max.empty()) o.fr_max = parse_quantity(a.fr_max, "--fr-max", bounds::kMoment);
+  if (!a.fr_min.empty() || !a.fr_max.empty())
+    if (!(o.fr_min < o.fr_max))
+      throw UsageError(
+          fmt::format("--fr-min {} must be less than --fr-max {}", num(o.fr_min), num(o.fr_max)));
+  o.r_max = parse_quantity(a.r_max, "--r-max", bounds::kPositiveYawRate);
+  if (std::string why; !o.is_valid(&why)) throw UsageError("branch: " + why);
+  a.output.target().check(input_files(a.vessel));
+  return o;
+}
 
 std::string csv(const analysis::BranchResult& b) {
   std::string out = "s,u,v,r,F_u,F_r,max_real,stability\n";
@@ -46,61 +67,61 @@ std::string summary_text(const analysis::BranchResult& b, std::string_view prefi
   return out;
 }
 
-std::string summary_json(const analysis::BranchResult& b, const analysis::BranchOptions& o) {
-  std::string folds;
-  for (const auto& f : b.folds) {
-    folds += fmt::format(
-        "{}{{\"F_r\": {}, \"r\": {}, \"u\": {}, \"v\": {}, \"F_u\": {}, \"s\": {}, \"located\": "
-        "{}, \"before\": {}, \"after\": {}}}",
-        folds.empty() ? "" : ", ", json_num(f.equilibrium.force(2)), json_num(f.equilibrium.nu(2)),
-        json_num(f.equilibrium.nu(0)), json_num(f.equilibrium.nu(1)),
-        json_num(f.equilibrium.force(0)), json_num(f.s), f.located, json_str(to_string(f.before)),
-        json_str(to_string(f.after)));
-  }
-  return fmt::format(
-      "{{\"mode\": {}, \"status\": {}, \"steps\": {}, \"rejected_steps\": {}, "
-      "\"corrector_iterations\": {}, \"points\": {}, \"max_residual\": {}, \"folds\": [{}], "
-      "\"loop_width\": {}, \"message\": {}, \"u\": {}, \"thrust\": {}}}\n",
-      json_str(to_string(o.mode)), json_str(to_string(b.status)), b.steps, b.rejected_steps,
-      b.corrector_iterations, b.points.size(), json_num(b.max_residual), folds,
-      b.loop_width ? json_num(*b.loop_width) : "null", json_str(b.message),
-      o.mode == analysis::BranchMode::kFixedSpeed ? json_num(o.u) : "null",
-      o.mode == analysis::BranchMode::kFixedThrust ? json_num(o.thrust) : "null");
+Json summary_json(const analysis::BranchResult& b, const analysis::BranchOptions& o) {
+  Json folds = Json::array();
+  for (const auto& f : b.folds)
+    folds.push_back({{"F_r", f.equilibrium.force(2)},
+                     {"r", f.equilibrium.nu(2)},
+                     {"u", f.equilibrium.nu(0)},
+                     {"v", f.equilibrium.nu(1)},
+                     {"F_u", f.equilibrium.force(0)},
+                     {"s", f.s},
+                     {"located", f.located},
+                     {"before", to_string(f.before)},
+                     {"after", to_string(f.after)}});
+  return Json{
+      {"mode", to_string(o.mode)},
+      {"status", to_string(b.status)},
+      {"steps", b.steps},
+      {"rejected_steps", b.rejected_steps},
+      {"corrector_iterations", b.corrector_iterations},
+      {"points", b.points.size()},
+      {"max_residual", b.max_residual},
+      {"folds", folds},
+      {"loop_width", json_opt(b.loop_width)},
+      {"message", b.message},
+      {"u", o.mode == analysis::BranchMode::kFixedSpeed ? Json(o.u) : Json(nullptr)},
+      {"thrust", o.mode == analysis::BranchMode::kFixedThrust ? Json(o.thrust) : Json(nullptr)}};
+}
+
+// A non-finite point or fold is a numerical failure, never printed.
+void check_finite(const analysis::BranchResult& b, const Json& summary) {
+  require_finite(summary, "branch");
+  for (const auto& p : b.points)
+    for (const double v : {p.s, p.equilibrium.nu(0), p.equilibrium.nu(1), p.equilibrium.nu(2),
+                           p.equilibrium.force(0), p.equilibrium.force(2), p.equilibrium.max_real})
+      require_finite(v, fmt::format("branch point at s = {}", num(p.s)));
 }
 
 void run(const BranchArgs& a) {
-  if (!a.u && !a.thrust) throw UsageError("branch: give --u U (fixed speed) or --thrust FU");
-  analysis::BranchOptions o;
-  if (a.u) {
-    o.mode = analysis::BranchMode::kFixedSpeed;
-    o.u = *a.u;
-  } else {
-    o.mode = analysis::BranchMode::kFixedThrust;
-    o.thrust = *a.thrust;
-  }
-  o.fr_min = a.fr_min.value_or(-std::numeric_limits<double>::infinity());
-  o.fr_max = a.fr_max.value_or(std::numeric_limits<double>::infinity());
-  if (a.fr_min || a.fr_max) check_range(o.fr_min, o.fr_max, "--fr-min", "--fr-max");
-  check_positive(a.r_max, "--r-max");
-  o.r_max = a.r_max;
-  check_output_path(a.output.out);
+  const analysis::BranchOptions o = validate(a);
   const Vessel vessel(resolve_spec(a.vessel));
   const auto b = analysis::continue_branch(vessel, Current{}, o);
   if (!b.usable()) throw NumericalFailure("branch: " + b.brief_report());
+  const Json summary = summary_json(b, o);
+  check_finite(b, summary);
   if (!a.output.out.empty()) {
     write_output(a.output, csv(b));
-    const std::string s = a.output.json ? summary_json(b, o) : summary_text(b, "");
-    fmt::print("{}", s);
+    write_stdout(a.output.json ? json_text(summary) : summary_text(b, ""));
   } else if (a.output.json) {
-    fmt::print("{}", summary_json(b, o));
+    write_stdout(json_text(summary));
   } else {
-    fmt::print("{}", csv(b));
-    fmt::print(stderr, "{}", summary_text(b, "# "));
+    write_stdout(csv(b));
+    write_stderr(summary_text(b, "# "));
   }
 }
 
 }  // namespace
-
 void register_branch(CLI::App& app) {
   auto args = std::make_shared<BranchArgs>();
   auto* verb = app.add_subcommand(

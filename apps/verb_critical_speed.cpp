@@ -1,8 +1,12 @@
 // `shipstab critical-speed`: eq. (24) and the numerical root of max Re λ(u) = 0 (TOMS 748).
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <map>
 #include <memory>
+#include <optional>
 
 #include "cli_common.h"
 #include "shipstab/analysis/stability.h"
@@ -14,89 +18,134 @@ namespace {
 struct CriticalSpeedArgs {
   VesselOptions vessel{};
   OutputOptions output{};
-  std::string u_min{"0.01"}, u_max{"20"};
+  std::string u_min{"0.01"}, u_max{"20"}, n_bracket{"64"};
   analysis::Subsystem subsystem{analysis::Subsystem::kSwayYaw};
-  int n_bracket{64};
 };
 
-void run(const CriticalSpeedArgs& a) {
-  check_output_path(a.output.out);
+// Every flag, first error first (UsageError naming it), before any work.
+analysis::CriticalSpeedOptions validate(const CriticalSpeedArgs& a) {
   analysis::CriticalSpeedOptions o;
-  o.u_min = parse_number(a.u_min, "--u-min");
-  o.u_max = parse_number(a.u_max, "--u-max");
-  check_positive(o.u_min, "--u-min");
+  o.u_min = parse_quantity(a.u_min, "--u-min", bounds::kPositiveSpeed);
+  o.u_max = parse_quantity(a.u_max, "--u-max", bounds::kPositiveSpeed);
   check_range(o.u_min, o.u_max, "--u-min", "--u-max");
-  check_count(a.n_bracket, "--n-bracket", 1, 1'000'000);
-  o.n_bracket = a.n_bracket;
+  o.n_bracket = static_cast<int>(parse_count(a.n_bracket, "--n-bracket", 1, 1'000'000));
   o.subsystem = a.subsystem;
-  const Vessel vessel(resolve_spec(a.vessel));
-  const analysis::CriticalSpeedResult r = analysis::critical_speed(vessel, o);
+  if (std::string why; !o.is_valid(&why)) throw UsageError("critical-speed: " + why);
+  a.output.target().check(input_files(a.vessel));
+  return o;
+}
+
+// "Stable throughout" needs max Re(lambda) < -tolerance at every grid speed; a vessel whose
+// largest real part is 0 within the tolerance somewhere (e.g. zero damping: a double eigenvalue
+// 0) is marginal, its own answer. Returns the first marginal speed.
+std::optional<double> first_marginal_speed(const Vessel& vessel,
+                                           const analysis::CriticalSpeedOptions& o) {
+  for (int i = 0; i <= o.n_bracket; ++i) {
+    const double u = i == o.n_bracket ? o.u_max : o.u_min + (o.u_max - o.u_min) * i / o.n_bracket;
+    double max_real = -std::numeric_limits<double>::infinity(), scale = 0.0;
+    for (const auto& l : analysis::eigenvalues_at(vessel, u, o.subsystem)) {
+      scale = std::max(scale, std::abs(l));
+      max_real = std::max(max_real, l.real());
+    }
+    if (o.subsystem == analysis::Subsystem::kFull)
+      max_real = analysis::max_real_eigenvalue(vessel, u, o.subsystem);
+    require_finite(max_real, fmt::format("max Re(lambda) at u = {}", num(u)));
+    if (analysis::classify(max_real, scale) != analysis::Stability::kStable) return u;
+  }
+  return std::nullopt;
+}
+
+struct Answer {
+  analysis::CriticalSpeedResult r;
+  std::string closed_reason;
+  std::string range;  ///< "stable", "unstable", "marginal" or "crossing"
+  std::optional<double> marginal_at;
+  std::vector<analysis::CriticalSpeedSensitivity> sens;
+};
+
+Json answer_json(const Answer& a, const analysis::CriticalSpeedOptions& o) {
+  Json sens = Json::array();
+  for (const auto& s : a.sens)
+    sens.push_back({{"key", s.key},
+                    {"value", s.value},
+                    {"analytic", json_opt(s.analytic)},
+                    {"numeric", json_opt(s.numeric)},
+                    {"step", s.step}});
+  const auto& r = a.r;
+  return Json{{"status", to_string(r.status)},
+              {"kind", to_string(r.kind)},
+              {"u_crit", json_opt(r.u_crit)},
+              {"closed_form", json_opt(r.closed_form)},
+              {"closed_form_note", a.closed_reason},
+              {"iterations", r.iterations},
+              {"evaluations", r.evaluations},
+              {"residual", r.residual},
+              {"u_min", o.u_min},
+              {"u_max", o.u_max},
+              {"sensitivities", sens},
+              {"message", r.message},
+              {"range", a.range},
+              {"marginal_at", json_opt(a.marginal_at)}};
+}
+
+std::string answer_text(const Answer& a, const analysis::CriticalSpeedOptions& o) {
+  const auto& r = a.r;
+  std::string out;
+  if (r.closed_form)
+    out += fmt::format("closed form, eq. (24): {} m/s\n", num(*r.closed_form));
+  else
+    out += fmt::format("closed form, eq. (24): n/a ({})\n", a.closed_reason);
+  if (r.u_crit) {
+    out += fmt::format("numerical u_crit:      {} m/s\n", num(*r.u_crit));
+    out += fmt::format("crossing kind:         {}\n", to_string(r.kind));
+  } else if (a.range == "marginal") {
+    out += fmt::format(
+        "numerical u_crit:      none: marginal (max Re(lambda) = 0 within the tolerance at u = "
+        "{} m/s), not stable throughout the range [{}, {}] m/s\n",
+        num(*a.marginal_at), num(o.u_min), num(o.u_max));
+  } else {
+    out += fmt::format("numerical u_crit:      none: {} throughout the range [{}, {}] m/s\n",
+                       a.range, num(o.u_min), num(o.u_max));
+  }
+  out += fmt::format("iterations:            {} ({} eigenvalue evaluations)\n", r.iterations,
+                     r.evaluations);
+  out += fmt::format("residual max Re(lambda): {} 1/s\n", num(r.residual));
+  for (const auto& s : a.sens) {
+    out += fmt::format("d u_crit / d {}: analytic {}, central difference {}\n", s.key,
+                       s.analytic ? num(*s.analytic) : "n/a",
+                       s.numeric ? num(*s.numeric) : "n/a (" + s.message + ")");
+  }
+  return out + r.message + "\n";
+}
+
+void run(const CriticalSpeedArgs& args) {
+  const analysis::CriticalSpeedOptions o = validate(args);
+  const Vessel vessel(resolve_spec(args.vessel));
+  Answer a;
+  a.r = analysis::critical_speed(vessel, o);
+  const auto& r = a.r;
   if (r.status == analysis::SolverStatus::kNotConverged ||
       r.status == analysis::SolverStatus::kInvalid)
     throw NumericalFailure("critical speed did not converge: " + r.message);
-
-  std::string closed_reason;
   if (!r.closed_form) {
-    closed_reason = o.subsystem != analysis::Subsystem::kSwayYaw
-                        ? "eq. (24) is for the sway-yaw subsystem"
-                        : (analysis::sway_yaw_matrix_closed_form(vessel, 1.0)
-                               ? "a22 <= a11: stable at every speed"
-                               : "vessel has couplings or isotropic sway drag");
+    a.closed_reason = o.subsystem != analysis::Subsystem::kSwayYaw
+                          ? "eq. (24) is for the sway-yaw subsystem"
+                          : (analysis::sway_yaw_matrix_closed_form(vessel, 1.0)
+                                 ? "a22 <= a11: stable at every speed"
+                                 : "vessel has couplings or isotropic sway drag");
   }
-  std::vector<analysis::CriticalSpeedSensitivity> sens;
-  if (r.usable()) sens = analysis::critical_speed_sensitivities(vessel, o);
-
-  std::string out;
-  if (a.output.json) {
-    out += "{\n";
-    out += fmt::format("  \"status\": {},\n  \"kind\": {},\n", json_str(to_string(r.status)),
-                       json_str(to_string(r.kind)));
-    out += fmt::format("  \"u_crit\": {},\n", r.u_crit ? json_num(*r.u_crit) : "null");
-    out +=
-        fmt::format("  \"closed_form\": {},\n", r.closed_form ? json_num(*r.closed_form) : "null");
-    out += fmt::format("  \"closed_form_note\": {},\n", json_str(closed_reason));
-    out += fmt::format("  \"iterations\": {},\n  \"evaluations\": {},\n  \"residual\": {},\n",
-                       r.iterations, r.evaluations, json_num(r.residual));
-    out +=
-        fmt::format("  \"u_min\": {},\n  \"u_max\": {},\n", json_num(o.u_min), json_num(o.u_max));
-    out += "  \"sensitivities\": [";
-    for (std::size_t i = 0; i < sens.size(); ++i) {
-      const auto& s = sens[i];
-      out += fmt::format(
-          "{}\n    {{\"key\": {}, \"value\": {}, \"analytic\": {}, \"numeric\": {}, \"step\": {}}}",
-          i ? "," : "", json_str(s.key), json_num(s.value),
-          s.analytic ? json_num(*s.analytic) : "null", s.numeric ? json_num(*s.numeric) : "null",
-          json_num(s.step));
-    }
-    out += sens.empty() ? "],\n" : "\n  ],\n";
-    out += fmt::format("  \"message\": {}\n}}\n", json_str(r.message));
+  if (r.u_crit) {
+    a.range = "crossing";
+  } else if (r.kind == analysis::CrossingKind::kNone) {
+    a.marginal_at = first_marginal_speed(vessel, o);
+    a.range = a.marginal_at ? "marginal" : "stable";
   } else {
-    if (r.closed_form)
-      out += fmt::format("closed form, eq. (24): {} m/s\n", num(*r.closed_form));
-    else
-      out += fmt::format("closed form, eq. (24): n/a ({})\n", closed_reason);
-    if (r.u_crit) {
-      out += fmt::format("numerical u_crit:      {} m/s\n", num(*r.u_crit));
-      out += fmt::format("crossing kind:         {}\n", to_string(r.kind));
-    } else if (r.kind == analysis::CrossingKind::kNone) {
-      out += fmt::format("numerical u_crit:      none: stable throughout the range [{}, {}] m/s\n",
-                         num(o.u_min), num(o.u_max));
-    } else {
-      out +=
-          fmt::format("numerical u_crit:      none: unstable throughout the range [{}, {}] m/s\n",
-                      num(o.u_min), num(o.u_max));
-    }
-    out += fmt::format("iterations:            {} ({} eigenvalue evaluations)\n", r.iterations,
-                       r.evaluations);
-    out += fmt::format("residual max Re(lambda): {} 1/s\n", num(r.residual));
-    for (const auto& s : sens) {
-      out += fmt::format("d u_crit / d {}: analytic {}, central difference {}\n", s.key,
-                         s.analytic ? num(*s.analytic) : "n/a",
-                         s.numeric ? num(*s.numeric) : "n/a (" + s.message + ")");
-    }
-    out += r.message + "\n";
+    a.range = "unstable";
   }
-  write_output(a.output, out);
+  if (r.usable()) a.sens = analysis::critical_speed_sensitivities(vessel, o);
+  const Json j = answer_json(a, o);
+  require_finite(j, "critical-speed");
+  write_output(args.output, args.output.json ? json_text(j) : answer_text(a, o));
 }
 
 }  // namespace

@@ -19,8 +19,27 @@ struct LinearizeArgs {
   std::string u{}, v{"0"}, r{"0"}, psi{"0"};
   std::string current{}, force{};
   bool equilibrium{false};
+  std::string tolerance{"1e-8"};
+};
+
+struct LinearizeRequest {
+  analysis::OperatingPoint op;
+  Current current;
   double tolerance{1e-8};
 };
+
+// Every flag, first error first (UsageError naming it), before any work.
+LinearizeRequest validate(const LinearizeArgs& a) {
+  LinearizeRequest q;
+  q.op.nu << parse_quantity(a.u, "--u", bounds::kSpeed), parse_quantity(a.v, "--v", bounds::kSpeed),
+      parse_quantity(a.r, "--r", bounds::kYawRate);
+  q.op.p << 0.0, 0.0, parse_quantity(a.psi, "--psi", bounds::kAngle);
+  if (!a.force.empty()) q.op.force = parse_vec3(a.force, "--force", kForceBounds);
+  q.current = a.current.empty() ? Current{} : parse_current(a.current, "--current");
+  q.tolerance = parse_quantity(a.tolerance, "--tolerance", bounds::kTolerance);
+  a.output.target().check(input_files(a.vessel));
+  return q;
+}
 
 std::string matrix_text(const Eigen::MatrixXd& m) {
   std::string out;
@@ -33,35 +52,30 @@ std::string matrix_text(const Eigen::MatrixXd& m) {
   return out;
 }
 
-std::string matrix_json(const Eigen::MatrixXd& m) {
-  std::string out = "[";
+Json matrix_json(const Eigen::MatrixXd& m) {
+  Json out = Json::array();
   for (Eigen::Index i = 0; i < m.rows(); ++i) {
-    out += i ? ", [" : "[";
-    for (Eigen::Index j = 0; j < m.cols(); ++j) out += (j ? ", " : "") + json_num(m(i, j));
-    out += "]";
+    Json row = Json::array();
+    for (Eigen::Index j = 0; j < m.cols(); ++j) row.push_back(m(i, j));
+    out.push_back(row);
   }
-  return out + "]";
+  return out;
 }
 
-std::string vector_json(const Eigen::VectorXd& v) {
-  std::string out = "[";
-  for (Eigen::Index i = 0; i < v.size(); ++i) out += (i ? ", " : "") + json_num(v(i));
-  return out + "]";
+Json vector_json(const Eigen::VectorXd& v) {
+  Json out = Json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) out.push_back(v(i));
+  return out;
 }
 
 void run(const LinearizeArgs& a) {
-  check_output_path(a.output.out);
-  analysis::OperatingPoint op;
-  op.nu << parse_number(a.u, "--u"), parse_number(a.v, "--v"), parse_number(a.r, "--r");
-  op.p << 0.0, 0.0, parse_number(a.psi, "--psi");
-  if (!a.force.empty()) op.force = parse_vec3(a.force, "--force");
-  const Current current = a.current.empty() ? Current{} : parse_current(a.current, "--current");
-  if (!(a.tolerance > 0.0))
-    throw UsageError(fmt::format("--tolerance must be > 0, got {}", a.tolerance));
+  const LinearizeRequest q = validate(a);
+  const analysis::OperatingPoint& op = q.op;
+  const Current& current = q.current;
   const Vessel vessel(resolve_spec(a.vessel));
 
   const analysis::LinearModel3 lin =
-      a.equilibrium ? analysis::linearize_velocity(vessel, current, op, a.tolerance)
+      a.equilibrium ? analysis::linearize_velocity(vessel, current, op, q.tolerance)
                     : analysis::linearize_velocity_taylor(vessel, current, op);
   const Eigen::EigenSolver<Mat3> es(lin.A, false);
   std::vector<std::complex<double>> eig;
@@ -84,26 +98,24 @@ void run(const LinearizeArgs& a) {
     why = "eq. (21) holds for v = r = 0 and no current only";
   }
 
+  Json eigenvalues = Json::array();
+  for (const auto& l : eig) eigenvalues.push_back({{"re", l.real()}, {"im", l.imag()}});
+  const Json j{{"nu", vector_json(op.nu)},
+               {"psi", op.p(2)},
+               {"force", vector_json(op.force)},
+               {"current", {{"speed", current.speed}, {"direction", current.direction}}},
+               {"equilibrium_checked", a.equilibrium},
+               {"A", matrix_json(lin.A)},
+               {"B", matrix_json(lin.B)},
+               {"f0", vector_json(lin.f0)},
+               {"eigenvalues", eigenvalues},
+               {"eq21", eq21 ? matrix_json(*eq21) : Json(nullptr)},
+               {"eq22", eq22 ? Json::array({(*eq22)[0], (*eq22)[1]}) : Json(nullptr)},
+               {"closed_form_note", why}};
+  require_finite(j, "linearize");  // e.g. --u 1e200 would overflow: a failure, not a result
   std::string out;
   if (a.output.json) {
-    out += "{\n";
-    out += fmt::format("  \"nu\": {},\n  \"psi\": {},\n  \"force\": {},\n", vector_json(op.nu),
-                       json_num(op.p(2)), vector_json(op.force));
-    out += fmt::format("  \"current\": {{\"speed\": {}, \"direction\": {}}},\n",
-                       json_num(current.speed), json_num(current.direction));
-    out += fmt::format("  \"equilibrium_checked\": {},\n", a.equilibrium ? "true" : "false");
-    out += fmt::format("  \"A\": {},\n  \"B\": {},\n  \"f0\": {},\n", matrix_json(lin.A),
-                       matrix_json(lin.B), vector_json(lin.f0));
-    out += "  \"eigenvalues\": [";
-    for (std::size_t i = 0; i < eig.size(); ++i)
-      out += fmt::format("{}{{\"re\": {}, \"im\": {}}}", i ? ", " : "", json_num(eig[i].real()),
-                         json_num(eig[i].imag()));
-    out += "],\n";
-    out += fmt::format("  \"eq21\": {},\n", eq21 ? matrix_json(*eq21) : "null");
-    out += fmt::format(
-        "  \"eq22\": {},\n",
-        eq22 ? fmt::format("[{}, {}]", json_num((*eq22)[0]), json_num((*eq22)[1])) : "null");
-    out += fmt::format("  \"closed_form_note\": {}\n}}\n", json_str(why));
+    out = json_text(j);
   } else {
     out += fmt::format("operating point: nu = ({}, {}, {}) [m/s, m/s, rad/s], psi = {} rad\n",
                        num(op.nu(0)), num(op.nu(1)), num(op.nu(2)), num(op.p(2)));

@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <memory>
-#include <optional>
 
 #include "cli_common.h"
 #include "shipstab/analysis/pivot.h"
@@ -14,24 +13,36 @@ namespace {
 struct PivotArgs {
   VesselOptions vessel{};
   OutputOptions output{};
-  std::optional<double> u{};
-  double r_max{0.05};
-  long n{50};
+  std::string u{}, r_max{"0.05"}, n{"50"};
 };
 
+struct PivotRequest {
+  double u{0.0}, r_max{0.0};
+  int n{0};
+};
+
+// Every flag, first error first (UsageError naming it), before any work.
+PivotRequest validate(const PivotArgs& a) {
+  PivotRequest q;
+  q.u = parse_quantity(a.u, "--u", bounds::kSpeed);
+  q.r_max = parse_quantity(a.r_max, "--r-max", bounds::kPositiveYawRate);
+  q.n = static_cast<int>(parse_count(a.n, "--n", 1, 1'000'000));
+  a.output.target().check(input_files(a.vessel));
+  return q;
+}
+
 void run(const PivotArgs& a) {
-  if (!a.u) throw UsageError("--u is required");
-  check_positive(a.r_max, "--r-max");
-  check_count(a.n, "--n", 1, 1'000'000);
-  check_output_path(a.output.out);
+  const PivotRequest q = validate(a);
   const Vessel vessel(resolve_spec(a.vessel));
-  const auto family =
-      analysis::pivot_along_turns(vessel, Current{}, *a.u, a.r_max, static_cast<int>(a.n));
+  const auto family = analysis::pivot_along_turns(vessel, Current{}, q.u, q.r_max, q.n);
   if (!family.usable()) throw NumericalFailure("pivot: " + family.message);
   std::string out = "r,v,x_p,x_pr,x_p_linear\n";
-  for (const auto& p : family.points)
+  for (const auto& p : family.points) {
+    for (const double v : {p.r, p.v, p.x_p, p.x_pr, p.x_p_linear})
+      require_finite(v, fmt::format("pivot at r = {}", num(p.r)));
     out += fmt::format("{},{},{},{},{}\n", num(p.r), num(p.v), num(p.x_p), num(p.x_pr),
                        num(p.x_p_linear));
+  }
   write_output(a.output, out);
 }
 
@@ -46,7 +57,7 @@ void register_pivot(CLI::App& app) {
       "(eq. 27)");
   add_vessel_options(*verb, args->vessel);
   add_output_options(*verb, args->output, false);
-  verb->add_option("--u", args->u, "Surge speed u [m/s] (required)");
+  verb->add_option("--u", args->u, "Surge speed u [m/s] (required)")->required();
   verb->add_option("--r-max", args->r_max, "Largest yaw rate [rad/s], > 0, default 0.05");
   verb->add_option("--n", args->n, "Number of yaw rates, 1..1000000, default 50");
   verb->callback([args] { run(*args); });

@@ -3,8 +3,8 @@
 
 #include <cmath>
 #include <filesystem>
-#include <iostream>
 #include <memory>
+#include <optional>
 
 #include "cli_common.h"
 #include "shipstab/analysis/stability.h"
@@ -20,11 +20,86 @@ struct SimulateOptions {
   std::string scenario;
   std::string pose, velocity, force, current;
   std::string integrator;
-  double duration{0.0}, dt{0.0}, output_interval{0.0}, abs_tol{0.0}, rel_tol{0.0};
-  long max_steps{0};
+  std::string duration{}, dt{}, output_interval{}, abs_tol{}, rel_tol{}, max_steps{};
   CLI::App* verb{nullptr};
   bool given(const char* flag) const { return verb->count(flag) > 0; }
 };
+
+// The flags, parsed and bounded (first error first, UsageError naming the flag), before any
+// file is read or any work done. nullopt: not given (the scenario's or the default value).
+struct SimulateFlags {
+  std::optional<Vec3> pose, velocity, force;
+  std::optional<Current> current;
+  std::optional<double> duration, dt, output_interval, abs_tol, rel_tol;
+  std::optional<long> max_steps;
+  std::optional<Integrator> integrator;
+};
+
+SimulateFlags validate(const SimulateOptions& o) {
+  SimulateFlags f;
+  if (o.given("--initial-pose")) f.pose = parse_vec3(o.pose, "--initial-pose", kPoseBounds);
+  if (o.given("--initial-velocity"))
+    f.velocity = parse_vec3(o.velocity, "--initial-velocity", kVelocityBounds);
+  if (o.given("--force")) f.force = parse_vec3(o.force, "--force", kForceBounds);
+  if (o.given("--current")) f.current = parse_current(o.current, "--current");
+  auto take = [&](const char* flag, const std::string& text, const Bounds& b,
+                  std::optional<double>& field) {
+    if (o.given(flag)) field = parse_quantity(text, flag, b);
+  };
+  take("--duration", o.duration, bounds::kDuration, f.duration);
+  take("--dt", o.dt, bounds::kTimeStep, f.dt);
+  take("--output-interval", o.output_interval, bounds::kDuration, f.output_interval);
+  take("--abs-tol", o.abs_tol, bounds::kTolerance, f.abs_tol);
+  take("--rel-tol", o.rel_tol, bounds::kTolerance, f.rel_tol);
+  if (o.given("--max-steps"))
+    f.max_steps = parse_count(o.max_steps, "--max-steps", 1, caps::kMaxSteps);
+  if (o.given("--integrator"))
+    f.integrator = o.integrator == "rk4" ? Integrator::kRk4 : Integrator::kAdaptive;
+  return f;
+}
+
+// Flags given explicitly override the scenario file; then the combination is checked.
+void apply_flags(const SimulateOptions& o, const SimulateFlags& f, Scenario& scenario) {
+  if (f.pose) scenario.input.p0 = *f.pose;
+  if (f.velocity) {
+    scenario.input.nu0 = *f.velocity;
+    scenario.start_at_critical_speed = false;
+  }
+  if (f.force) {
+    scenario.input.force.initial = *f.force;
+    scenario.input.force.steps.clear();
+  }
+  if (f.current) scenario.input.current = *f.current;
+  auto& so = scenario.options;
+  if (f.duration) so.duration = *f.duration;
+  if (f.dt) so.dt = *f.dt;
+  if (f.output_interval) so.output_interval = *f.output_interval;
+  if (f.abs_tol) so.abs_tol = *f.abs_tol;
+  if (f.rel_tol) so.rel_tol = *f.rel_tol;
+  if (f.max_steps) so.max_steps = *f.max_steps;
+  if (f.integrator) so.integrator = *f.integrator;
+  if (f.output_interval && so.output_interval > so.duration)
+    throw UsageError(fmt::format("--output-interval {} must not exceed the duration {} s",
+                                 num(so.output_interval), num(so.duration)));
+  const std::string origin = o.scenario.empty() ? "simulate" : o.scenario;
+  // Caps on the work: the samples kept in memory and the integrator's steps.
+  if (so.output_interval > 0.0 && so.duration / so.output_interval > double(caps::kSamples)) {
+    const std::string what =
+        fmt::format("duration {} s / output interval {} s is more than {} samples",
+                    num(so.duration), num(so.output_interval), caps::kSamples);
+    if (f.duration || f.output_interval)
+      throw UsageError((f.output_interval ? "--output-interval: " : "--duration: ") + what);
+    throw InvalidInput(origin + ": " + what);
+  }
+  if (so.max_steps > caps::kMaxSteps)
+    throw InvalidInput(fmt::format("{}: max_steps {} is more than the cap {}", origin, so.max_steps,
+                                   caps::kMaxSteps));
+  std::string why;
+  if (!so.is_valid(&why)) {
+    // The flags were checked one by one above; what remains comes from the scenario file.
+    throw InvalidInput(fmt::format("{}: {}", origin, why));
+  }
+}
 
 std::string optional_num(const std::optional<double>& v) {
   return v ? num(*v) : std::string();
@@ -49,92 +124,55 @@ std::string trajectory_csv(const SimulationResult& result, const Current& curren
   return out;
 }
 
-std::string summary(const SimulationResult& result, const Scenario& scenario, const Vessel& vessel,
-                    bool json) {
+Json summary_json(const SimulationResult& result, const Scenario& scenario, const Vessel& vessel) {
   const Sample& last = result.samples.back();
   double max_abs_r = 0.0;
   for (const auto& s : result.samples) max_abs_r = std::max(max_abs_r, std::abs(s.nu(2)));
-  const double energy = kinetic_energy(vessel, scenario.input.current, last.p(2), last.nu);
-  if (json) {
-    return fmt::format(
-        "{{\"status\": {}, \"integrator\": {}, \"samples\": {}, \"steps\": {}, "
-        "\"rejected_steps\": {}, \"final_time\": {}, \"u0\": {}, \"final\": {{\"x\": {}, \"y\": "
-        "{}, "
-        "\"psi\": {}, \"u\": {}, \"v\": {}, \"r\": {}}}, \"max_abs_r\": {}, "
-        "\"final_kinetic_energy\": {}}}\n",
-        json_str(to_string(result.status)), json_str(to_string(scenario.options.integrator)),
-        result.samples.size(), result.steps, result.rejected_steps, json_num(result.final_time),
-        json_num(scenario.input.nu0(0)), json_num(last.p(0)), json_num(last.p(1)),
-        json_num(last.p(2)), json_num(last.nu(0)), json_num(last.nu(1)), json_num(last.nu(2)),
-        json_num(max_abs_r), json_num(energy));
-  }
+  return Json{
+      {"status", to_string(result.status)},
+      {"integrator", to_string(scenario.options.integrator)},
+      {"samples", result.samples.size()},
+      {"steps", result.steps},
+      {"rejected_steps", result.rejected_steps},
+      {"final_time", result.final_time},
+      {"u0", scenario.input.nu0(0)},
+      {"final",
+       {{"x", last.p(0)},
+        {"y", last.p(1)},
+        {"psi", last.p(2)},
+        {"u", last.nu(0)},
+        {"v", last.nu(1)},
+        {"r", last.nu(2)}}},
+      {"max_abs_r", max_abs_r},
+      {"final_kinetic_energy", kinetic_energy(vessel, scenario.input.current, last.p(2), last.nu)}};
+}
+
+std::string summary_text(const Json& j) {
+  const auto& f = j["final"];
   return fmt::format(
       "simulate: {} ({} integrator), {} samples, {} steps ({} rejected)\n"
       "  initial u = {:.6g} m/s, final t = {} s\n"
       "  final pose x = {:.6g} m, y = {:.6g} m, psi = {:.6g} rad\n"
       "  final velocity u = {:.6g} m/s, v = {:.6g} m/s, r = {:.6g} rad/s\n"
       "  max |r| = {:.6g} rad/s, final kinetic energy = {:.6g} J\n",
-      to_string(result.status), to_string(scenario.options.integrator), result.samples.size(),
-      result.steps, result.rejected_steps, scenario.input.nu0(0), result.final_time, last.p(0),
-      last.p(1), last.p(2), last.nu(0), last.nu(1), last.nu(2), max_abs_r, energy);
+      j["status"].get<std::string>(), j["integrator"].get<std::string>(),
+      j["samples"].get<std::size_t>(), j["steps"].get<long>(), j["rejected_steps"].get<long>(),
+      j["u0"].get<double>(), num(j["final_time"].get<double>()), f["x"].get<double>(),
+      f["y"].get<double>(), f["psi"].get<double>(), f["u"].get<double>(), f["v"].get<double>(),
+      f["r"].get<double>(), j["max_abs_r"].get<double>(), j["final_kinetic_energy"].get<double>());
 }
 
-void run(const SimulateOptions& o) {
-  check_output_path(o.output.out);
-  Scenario scenario;
-  VesselSpec spec;
-  if (!o.scenario.empty()) {
-    scenario = load_scenario(o.scenario);
-    if (!scenario.vessel_file.empty() && o.vessel.file.empty()) {
-      VesselOptions from_scenario = o.vessel;
-      from_scenario.file = scenario.vessel_file;
-      spec = resolve_spec(from_scenario);
-    } else {
-      spec = resolve_spec(o.vessel);
-    }
-  } else {
-    spec = resolve_spec(o.vessel);
-  }
-  // Flags given explicitly override the scenario file.
-  if (o.given("--initial-pose")) scenario.input.p0 = parse_vec3(o.pose, "--initial-pose");
-  if (o.given("--initial-velocity")) {
-    scenario.input.nu0 = parse_vec3(o.velocity, "--initial-velocity");
-    scenario.start_at_critical_speed = false;
-  }
-  if (o.given("--force")) {
-    scenario.input.force.initial = parse_vec3(o.force, "--force");
-    scenario.input.force.steps.clear();
-  }
-  if (o.given("--current")) scenario.input.current = parse_current(o.current, "--current");
-  // Each numeric flag is checked on its own, so the message names it.
-  auto take = [&](const char* flag, double value, double& field) {
-    if (!o.given(flag)) return;
-    check_positive(value, flag);
-    field = value;
-  };
-  take("--duration", o.duration, scenario.options.duration);
-  take("--dt", o.dt, scenario.options.dt);
-  take("--output-interval", o.output_interval, scenario.options.output_interval);
-  take("--abs-tol", o.abs_tol, scenario.options.abs_tol);
-  take("--rel-tol", o.rel_tol, scenario.options.rel_tol);
-  if (o.given("--max-steps")) {
-    if (o.max_steps <= 0)
-      throw UsageError(fmt::format("--max-steps must be > 0, got {}", o.max_steps));
-    scenario.options.max_steps = o.max_steps;
-  }
-  if (o.given("--output-interval") && scenario.options.output_interval > scenario.options.duration)
-    throw UsageError(fmt::format("--output-interval {} must not exceed the duration {} s",
-                                 num(scenario.options.output_interval),
-                                 num(scenario.options.duration)));
-  if (o.given("--integrator"))
-    scenario.options.integrator = o.integrator == "rk4" ? Integrator::kRk4 : Integrator::kAdaptive;
-  std::string why;
-  if (!scenario.options.is_valid(&why)) {
-    // The flags were checked one by one above; what remains comes from the scenario file.
-    throw InvalidInput(fmt::format("{}: {}", o.scenario.empty() ? "simulate" : o.scenario, why));
-  }
+// The scenario (file or defaults) and the vessel: --vessel wins over the scenario's vessel.
+VesselSpec load_inputs(const SimulateOptions& o, Scenario& scenario) {
+  if (o.scenario.empty()) return resolve_spec(o.vessel);
+  scenario = load_scenario(o.scenario);
+  if (scenario.vessel_file.empty() || !o.vessel.file.empty()) return resolve_spec(o.vessel);
+  VesselOptions from_scenario = o.vessel;
+  from_scenario.file = scenario.vessel_file;
+  return resolve_spec(from_scenario);
+}
 
-  const Vessel vessel(spec);
+void prepare_initial_state(const Vessel& vessel, Scenario& scenario) {
   if (scenario.start_at_critical_speed) {
     const auto result = analysis::critical_speed(vessel);
     if (!result.usable() || !result.u_crit)
@@ -149,17 +187,39 @@ void run(const SimulateOptions& o) {
     scenario.input.force.initial(0) += thrust;
     for (auto& step : scenario.input.force.steps) step.force(0) += thrust;
   }
+}
+
+void run(const SimulateOptions& o) {
+  const SimulateFlags flags = validate(o);
+  std::vector<InputFile> inputs = input_files(o.vessel);
+  if (!o.scenario.empty()) inputs.push_back({"--scenario", o.scenario});
+  const OutputTarget target = o.output.target();
+  target.check(inputs);
+  Scenario scenario;
+  const VesselSpec spec = load_inputs(o, scenario);
+  if (!scenario.vessel_file.empty()) {
+    inputs.push_back({"the scenario's vessel", scenario.vessel_file});
+    target.check(inputs);
+  }
+  apply_flags(o, flags, scenario);
+  const Vessel vessel(spec);
+  prepare_initial_state(vessel, scenario);
 
   const SimulationResult result = simulate(vessel, scenario.input, scenario.options);
   if (!result.ok())
     throw NumericalFailure(fmt::format("simulation failed: {}", result.brief_report()));
+  for (const Sample& s : result.samples)
+    if (!s.p.allFinite() || !s.nu.allFinite())
+      throw NumericalFailure(fmt::format("simulation: non-finite state at t = {} s", num(s.t)));
+  const Json summary = summary_json(result, scenario, vessel);
+  require_finite(summary, "simulate");
   const std::string csv = trajectory_csv(result, scenario.input.current);
   if (o.output.out.empty()) {
-    std::cout << csv;
-    if (o.output.json) std::cerr << summary(result, scenario, vessel, true);
+    write_stdout(csv);
+    if (o.output.json) write_stderr(json_text(summary));
   } else {
-    write_file_atomically(o.output.out, csv);
-    std::cout << summary(result, scenario, vessel, o.output.json);
+    write_output(target, csv);
+    write_stdout(o.output.json ? json_text(summary) : summary_text(summary));
   }
 }
 
@@ -174,8 +234,8 @@ void register_simulate(CLI::App& app) {
   opts->verb = verb;
   add_vessel_options(*verb, opts->vessel);
   add_output_options(*verb, opts->output);
-  verb->add_option("--scenario", opts->scenario,
-                   "Scenario file (TOML): initial state, current, force steps, duration");
+  add_file_option(*verb, "--scenario", opts->scenario,
+                  "Scenario file (TOML): initial state, current, force steps, duration");
   verb->add_option("--initial-pose", opts->pose, "x,y,psi [m, m, rad] (default 0,0,0)");
   verb->add_option("--initial-velocity", opts->velocity, "u,v,r [m/s, m/s, rad/s] (default 0,0,0)");
   verb->add_option("--force", opts->force, "Constant Fu,Fv,Fr [N, N, N m] (default 0,0,0)");

@@ -1,13 +1,9 @@
 // `shipstab sweep`: eigenvalues about straight motion over a u0 grid, optionally × one or two
 // vessel parameters, streamed to CSV in grid order (threads, deterministic shards).
 #include <fmt/format.h>
-#include <unistd.h>
 
-#include <charconv>
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <iostream>
+#include <cmath>
+#include <limits>
 #include <map>
 #include <memory>
 
@@ -21,81 +17,34 @@ namespace {
 struct SweepArgs {
   VesselOptions vessel{};
   OutputOptions output{};
-  std::string u_min{}, u_max{};
-  long n{0};
+  std::string u_min{}, u_max{}, n{};
   analysis::Subsystem subsystem{analysis::Subsystem::kSwayYaw};
-  std::vector<std::string> params{}, from{}, to{};
-  std::vector<long> n_param{};
-  unsigned threads{0};
+  std::vector<std::string> params{}, from{}, to{}, n_param{};
+  std::string threads{"0"};
   std::string shard{"1/1"};
   bool no_header{false};
-  long chunk{8192};
+  std::string chunk{"8192"};
 };
 
-// "K/N" with 1 <= K <= N.
+// "K/N" with 1 <= K <= N (any N a long holds: the shard bounds are computed without overflow).
 std::pair<long, long> parse_shard(const std::string& text) {
   const auto slash = text.find('/');
-  long k = 0, n = 0;
-  auto parse = [](std::string_view s, long& v) {
-    const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-    return ec == std::errc() && p == s.data() + s.size() && !s.empty();
-  };
-  if (slash == std::string::npos || !parse(std::string_view(text).substr(0, slash), k) ||
-      !parse(std::string_view(text).substr(slash + 1), n) || n < 1 || k < 1 || k > n)
+  const std::string_view t(text);
+  if (slash == std::string::npos)
     throw UsageError(fmt::format("--shard '{}': expected K/N with 1 <= K <= N, e.g. 2/4", text));
+  constexpr long kMax = std::numeric_limits<long>::max();
+  const long n = parse_count(t.substr(slash + 1), "--shard N", 1, kMax);
+  const long k = parse_count(t.substr(0, slash), "--shard K", 1, n);
   return {k, n};
 }
 
-// Streams to a temporary file next to --out, renamed into place on success (atomic).
-class StreamOut {
- public:
-  explicit StreamOut(const std::string& path) : path_(path) {
-    if (path_.empty()) return;
-    tmp_ = fmt::format("{}.tmp.{}", path_, ::getpid());
-    file_.open(tmp_, std::ios::binary | std::ios::trunc);
-    if (!file_) throw InvalidInput(fmt::format("cannot write --out '{}'", path_));
-  }
-  ~StreamOut() {
-    if (!tmp_.empty() && !done_) {
-      file_.close();
-      std::remove(tmp_.c_str());
-    }
-  }
-  StreamOut(const StreamOut&) = delete;
-  StreamOut& operator=(const StreamOut&) = delete;
-  void write(std::string_view s) {
-    if (path_.empty())
-      std::cout.write(s.data(), static_cast<std::streamsize>(s.size()));
-    else
-      file_.write(s.data(), static_cast<std::streamsize>(s.size()));
-  }
-  void commit() {
-    if (path_.empty()) {
-      std::cout.flush();
-      if (!std::cout) throw InvalidInput("cannot write the sweep to stdout");
-      return;
-    }
-    file_.close();
-    if (!file_) throw InvalidInput(fmt::format("cannot write --out '{}'", path_));
-    std::error_code ec;
-    std::filesystem::rename(tmp_, path_, ec);
-    if (ec) throw InvalidInput(fmt::format("cannot write --out '{}': {}", path_, ec.message()));
-    done_ = true;
-  }
-
- private:
-  std::string path_, tmp_;
-  std::ofstream file_;
-  bool done_{false};
-};
-
-void run(const SweepArgs& a) {
+// Every flag, first error first (UsageError naming it), before any work or output.
+analysis::SweepOptions validate(const SweepArgs& a, const VesselSpec& spec) {
   analysis::SweepOptions o;
-  o.u_min = parse_number(a.u_min, "--u-min");
-  o.u_max = parse_number(a.u_max, "--u-max");
+  o.u_min = parse_quantity(a.u_min, "--u-min", bounds::kSpeed);
+  o.u_max = parse_quantity(a.u_max, "--u-max", bounds::kSpeed);
   check_range(o.u_min, o.u_max, "--u-min", "--u-max");
-  check_count(a.n, "--n");
-  o.n_u = a.n;
+  o.n_u = parse_count(a.n, "--n", 2, caps::kGridPoints);
   o.subsystem = a.subsystem;
   if (a.params.size() > 2) throw UsageError("--param: at most 2 parameters");
   if (a.from.size() != a.params.size() || a.to.size() != a.params.size() ||
@@ -104,7 +53,7 @@ void run(const SweepArgs& a) {
         "--param: each --param needs its own --from, --to and --n-param (got {} --param, {} "
         "--from, {} --to, {} --n-param)",
         a.params.size(), a.from.size(), a.to.size(), a.n_param.size()));
-  const VesselSpec spec = resolve_spec(a.vessel);
+  long total = o.n_u;  // <= caps::kSweepPoints, checked before each product
   for (std::size_t i = 0; i < a.params.size(); ++i) {
     analysis::ParameterAxis ax;
     try {
@@ -112,37 +61,67 @@ void run(const SweepArgs& a) {
     } catch (const InvalidInput& e) {
       throw UsageError(fmt::format("--param: {}", e.what()));
     }
-    ax.from = parse_number(a.from[i], "--from");
-    ax.to = parse_number(a.to[i], "--to");
+    for (const auto& other : o.parameters)
+      if (other.name == ax.name)
+        throw UsageError(
+            fmt::format("--param '{}': parameter {} given twice", a.params[i], ax.name));
+    const Bounds b = vessel_key_bounds(ax.name).value_or(Bounds{-1e30, 1e30, ""});
+    ax.from = parse_quantity(a.from[i], "--from", b);
+    ax.to = parse_quantity(a.to[i], "--to", b);
     check_range(ax.from, ax.to, "--from", "--to");
-    check_count(a.n_param[i], "--n-param");
-    ax.n = a.n_param[i];
+    ax.n = parse_count(a.n_param[i], "--n-param", 2, caps::kGridPoints);
+    if (ax.n > caps::kSweepPoints / total)
+      throw UsageError(
+          fmt::format("--n-param: the grid has more than {} points", caps::kSweepPoints));
+    total *= ax.n;
     o.parameters.push_back(ax);
   }
   const auto [k, n_shards] = parse_shard(a.shard);
   o.shard_index = k - 1;
   o.shard_count = n_shards;
-  if (a.threads > 1024)
-    throw UsageError(fmt::format("--threads must be <= 1024, got {}", a.threads));
-  o.threads = a.threads;
-  check_count(a.chunk, "--chunk", 1, 10'000'000);
-  o.chunk_points = a.chunk;
-  check_output_path(a.output.out);
+  o.threads = static_cast<unsigned>(parse_count(a.threads, "--threads", 0, 1024));
+  o.chunk_points = parse_count(a.chunk, "--chunk", 1, 10'000'000);
+  if (std::string why; !o.is_valid(&why)) throw UsageError("sweep: " + why);
+  a.output.target().check(input_files(a.vessel));
+  return o;
+}
+
+// A non-finite eigenvalue is a numerical failure (exit 1), not a row of the result.
+void check_chunk(const analysis::SweepChunk& c, int n_eigen) {
+  for (const auto& pt : c.points) {
+    bool finite = std::isfinite(pt.max_real);
+    for (int i = 0; i < n_eigen; ++i)
+      finite = finite && std::isfinite(pt.eigenvalues[static_cast<std::size_t>(i)].real()) &&
+               std::isfinite(pt.eigenvalues[static_cast<std::size_t>(i)].imag());
+    if (!finite)
+      throw NumericalFailure(fmt::format("sweep: non-finite eigenvalue at u0 = {} (grid index {})",
+                                         num(pt.u0), pt.index));
+  }
+}
+
+void run(const SweepArgs& a) {
+  const VesselSpec spec = resolve_spec(a.vessel);
+  const analysis::SweepOptions o = validate(a, spec);
   {
     const Vessel check(spec);  // fail on an invalid vessel before opening the output
   }
-
   std::vector<std::string> keys;
   for (const auto& ax : o.parameters) keys.push_back(ax.name);
-  StreamOut out(a.output.out);
+  OutputStream out(a.output.target());
+  out.open();
   if (!a.no_header) out.write(analysis::sweep_csv_header(keys, o.subsystem));
   const std::size_t np = keys.size();
   const auto sub = o.subsystem;
+  const int n_eigen = analysis::eigenvalue_count(sub);
   const auto summary = analysis::run_sweep(
-      spec, o, [&](const analysis::SweepChunk& c) { out.write(c.text); },
+      spec, o,
+      [&](const analysis::SweepChunk& c) {
+        check_chunk(c, n_eigen);
+        out.write(c.text);
+      },
       [np, sub](analysis::SweepChunk& c) { analysis::append_sweep_csv(c, np, sub, c.text); });
   out.commit();
-  if (!a.output.out.empty()) std::cerr << "shipstab sweep: " << summary.message << '\n';
+  if (!a.output.out.empty()) write_stderr("shipstab sweep: " + summary.message + "\n");
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 // vessel file (--out) and prints a summary (text or --json). Thin: parse, analysis::tune, format.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <numbers>
@@ -35,10 +36,11 @@ struct TuneArgs {
   std::string history{};
 };
 
-double positive_number(const std::string& text, std::string_view flag) {
+double positive_number(const std::string& text, std::string_view flag,
+                       const Bounds& b = bounds::kPositiveSpeed) {
   const double v = parse_number(text, flag);
   if (!(v > 0.0)) throw UsageError(fmt::format("{} must be > 0, got {}", flag, text));
-  return v;
+  return parse_quantity(text, flag, b);
 }
 
 // "NAME=LO:HI" → (name, lo, hi); LO < HI.
@@ -83,35 +85,36 @@ std::string text_summary(const analysis::TuneResult& r, const std::string& out, 
   return s;
 }
 
-std::string json_summary(const analysis::TuneResult& r, const std::string& out, bool written) {
-  std::string s = "{";
-  s += fmt::format("\"status\":{},\"usable\":{},\"algorithm\":{},\"nlopt_result\":{},",
-                   json_str(to_string(r.status)), r.usable() ? "true" : "false",
-                   json_str(r.algorithm), json_str(r.nlopt_result));
-  s += fmt::format(
-      "\"evaluations\":{},\"model_evaluations\":{},\"infeasible_evaluations\":{},\"objective\":{},",
-      r.evaluations, r.model_evaluations, r.infeasible_evaluations, json_num(r.objective));
-  s += "\"parameters\":[";
-  for (std::size_t i = 0; i < r.parameters.size(); ++i) {
-    const auto& p = r.parameters[i];
-    s += fmt::format(
-        "{}{{\"key\":{},\"value\":{},\"initial\":{},\"lower\":{},\"upper\":{},\"at_bound\":{},"
-        "\"fixed\":{}}}",
-        i ? "," : "", json_str(p.key), json_num(p.value), json_num(p.initial), json_num(p.lower),
-        json_num(p.upper), p.at_bound ? "true" : "false", p.fixed ? "true" : "false");
-  }
-  s += "],\"targets\":[";
-  for (std::size_t i = 0; i < r.targets.size(); ++i) {
-    const auto& t = r.targets[i];
-    s += fmt::format(
-        "{}{{\"name\":{},\"target\":{},\"achieved\":{},\"residual\":{},\"weight\":{},\"met\":{},"
-        "\"note\":{}}}",
-        i ? "," : "", json_str(t.name), json_num(t.target), json_num(t.achieved),
-        json_num(t.residual), json_num(t.weight), t.met ? "true" : "false", json_str(t.note));
-  }
-  s += fmt::format("],\"message\":{},\"vessel_file\":{}}}\n", json_str(r.message),
-                   written ? json_str(out) : "null");
-  return s;
+Json json_summary(const analysis::TuneResult& r, const std::string& out, bool written) {
+  Json parameters = Json::array(), targets = Json::array();
+  for (const auto& p : r.parameters)
+    parameters.push_back({{"key", p.key},
+                          {"value", p.value},
+                          {"initial", p.initial},
+                          {"lower", p.lower},
+                          {"upper", p.upper},
+                          {"at_bound", p.at_bound},
+                          {"fixed", p.fixed}});
+  for (const auto& t : r.targets)
+    targets.push_back({{"name", t.name},
+                       {"target", t.target},
+                       {"achieved", t.achieved},
+                       {"residual", t.residual},
+                       {"weight", t.weight},
+                       {"met", t.met},
+                       {"note", t.note}});
+  return Json{{"status", to_string(r.status)},
+              {"usable", r.usable()},
+              {"algorithm", r.algorithm},
+              {"nlopt_result", r.nlopt_result},
+              {"evaluations", r.evaluations},
+              {"model_evaluations", r.model_evaluations},
+              {"infeasible_evaluations", r.infeasible_evaluations},
+              {"objective", r.objective},
+              {"parameters", parameters},
+              {"targets", targets},
+              {"message", r.message},
+              {"vessel_file", written ? Json(out) : Json(nullptr)}};
 }
 
 std::string history_csv(const analysis::TuneResult& r) {
@@ -132,95 +135,121 @@ std::string history_csv(const analysis::TuneResult& r) {
   return s;
 }
 
-void run(const TuneArgs& a) {
-  using namespace analysis;
-  // Flags first (exit 2), before any work.
-  if (a.output.out.empty())
-    throw UsageError("--out FILE is required: the tuned vessel file (TOML) to write");
-  check_output_path(a.output.out, "--out");
-  if (!a.history.empty()) check_output_path(a.history, "--history");
-  if (a.free.empty())
-    throw UsageError("--free: give at least one added-mass parameter (a11, a22, a33, ...)");
+// The parsed request: every flag checked (first error first, UsageError naming it).
+struct TuneRequest {
+  analysis::TuneTargets targets;
+  analysis::TuneOptions options;
+};
 
-  TuneTargets targets;
-  TuneOptions options;
-  if (!a.target_critical_speed.empty()) {
-    const double u = positive_number(a.target_critical_speed, "--target-critical-speed");
-    const auto& cs = options.critical_speed;
-    if (!(u > cs.u_min && u < cs.u_max))
-      throw UsageError(
-          fmt::format("--target-critical-speed {} must be inside the search range "
-                      "({}, {}) m/s",
-                      a.target_critical_speed, num(cs.u_min), num(cs.u_max)));
-    targets.critical_speed = CriticalSpeedTarget{u};
-  }
+void parse_critical_speed_target(const TuneArgs& a, TuneRequest& q) {
+  if (a.target_critical_speed.empty()) return;
+  const double u = positive_number(a.target_critical_speed, "--target-critical-speed");
+  const auto& cs = q.options.critical_speed;
+  if (!(u > cs.u_min && u < cs.u_max))
+    throw UsageError(
+        fmt::format("--target-critical-speed {} must be inside the search range ({}, {}) m/s",
+                    a.target_critical_speed, num(cs.u_min), num(cs.u_max)));
+  q.targets.critical_speed = analysis::CriticalSpeedTarget{u};
+}
+
+void parse_growth_rate_target(const TuneArgs& a, TuneRequest& q) {
   if (!a.target_growth_rate.empty() && !a.target_doubling_time.empty())
     throw UsageError("--target-growth-rate and --target-doubling-time exclude each other");
-  if (!a.target_growth_rate.empty() || !a.target_doubling_time.empty()) {
-    const double sigma =
-        !a.target_growth_rate.empty()
-            ? positive_number(a.target_growth_rate, "--target-growth-rate")
-            : std::numbers::ln2 / positive_number(a.target_doubling_time, "--target-doubling-time");
-    if (a.at_speed.empty())
-      throw UsageError("--at-speed U is required with --target-growth-rate/--target-doubling-time");
-    targets.growth_rate = GrowthRateTarget{sigma, positive_number(a.at_speed, "--at-speed")};
-  } else if (!a.at_speed.empty()) {
-    throw UsageError("--at-speed needs --target-growth-rate or --target-doubling-time");
+  if (a.target_growth_rate.empty() && a.target_doubling_time.empty()) {
+    if (!a.at_speed.empty())
+      throw UsageError("--at-speed needs --target-growth-rate or --target-doubling-time");
+    return;
   }
-  if (!a.target_pivot.empty()) {
-    const double x = parse_number(a.target_pivot, "--target-pivot");
-    if (x == 0.0) throw UsageError("--target-pivot must be non-zero [m]");
-    if (a.at_u.empty() || a.at_r.empty())
-      throw UsageError("--at-u U and --at-r R are required with --target-pivot");
-    const double r = parse_number(a.at_r, "--at-r");
-    if (r == 0.0) throw UsageError("--at-r must be non-zero [rad/s] (the pivot point is -v/r)");
-    targets.pivot = PivotTarget{x, positive_number(a.at_u, "--at-u"), r};
-  } else if (!a.at_u.empty() || !a.at_r.empty()) {
-    throw UsageError("--at-u/--at-r need --target-pivot");
-  }
-  if (targets.empty())
-    throw UsageError(
-        "give at least one target: --target-critical-speed, --target-growth-rate (or "
-        "--target-doubling-time) with --at-speed, or --target-pivot with --at-u and --at-r");
+  const double sigma =
+      !a.target_growth_rate.empty()
+          ? positive_number(a.target_growth_rate, "--target-growth-rate", bounds::kGrowthRate)
+          : std::numbers::ln2 / positive_number(a.target_doubling_time, "--target-doubling-time",
+                                                bounds::kDuration);
+  if (a.at_speed.empty())
+    throw UsageError("--at-speed U is required with --target-growth-rate/--target-doubling-time");
+  q.targets.growth_rate =
+      analysis::GrowthRateTarget{sigma, positive_number(a.at_speed, "--at-speed")};
+}
 
+void parse_pivot_target(const TuneArgs& a, TuneRequest& q) {
+  if (a.target_pivot.empty()) {
+    if (!a.at_u.empty() || !a.at_r.empty()) throw UsageError("--at-u/--at-r need --target-pivot");
+    return;
+  }
+  const double x = parse_quantity(a.target_pivot, "--target-pivot", bounds::kPivot);
+  if (x == 0.0) throw UsageError("--target-pivot must be non-zero [m]");
+  if (a.at_u.empty() || a.at_r.empty())
+    throw UsageError("--at-u U and --at-r R are required with --target-pivot");
+  const double r = parse_quantity(a.at_r, "--at-r", bounds::kYawRate);
+  if (r == 0.0) throw UsageError("--at-r must be non-zero [rad/s] (the pivot point is -v/r)");
+  q.targets.pivot = analysis::PivotTarget{x, positive_number(a.at_u, "--at-u"), r};
+}
+
+void parse_weights(const TuneArgs& a, TuneRequest& q) {
   for (const auto& w : a.weights) {
     const auto eq = w.find('=');
     if (eq == std::string::npos || eq == 0)
-      throw UsageError(
-          fmt::format("--weight '{}': expected NAME=W, NAME one of critical_speed, "
-                      "growth_rate, pivot",
-                      w));
+      throw UsageError(fmt::format(
+          "--weight '{}': expected NAME=W, NAME one of critical_speed, growth_rate, pivot", w));
     const std::string name = w.substr(0, eq);
-    const double value = parse_number(w.substr(eq + 1), "--weight " + w);
-    if (value < 0.0) throw UsageError(fmt::format("--weight '{}': W must be >= 0", w));
-    if ((name == "critical_speed" || name == "critical-speed") && targets.critical_speed)
-      targets.critical_speed->weight = value;
-    else if ((name == "growth_rate" || name == "growth-rate") && targets.growth_rate)
-      targets.growth_rate->weight = value;
-    else if (name == "pivot" && targets.pivot)
-      targets.pivot->weight = value;
+    const double value = parse_quantity(w.substr(eq + 1), "--weight " + w, bounds::kWeight);
+    auto& t = q.targets;
+    if ((name == "critical_speed" || name == "critical-speed") && t.critical_speed)
+      t.critical_speed->weight = value;
+    else if ((name == "growth_rate" || name == "growth-rate") && t.growth_rate)
+      t.growth_rate->weight = value;
+    else if (name == "pivot" && t.pivot)
+      t.pivot->weight = value;
     else
-      throw UsageError(
-          fmt::format("--weight '{}': '{}' is not one of the targets given "
-                      "(critical_speed, growth_rate, pivot)",
-                      w, name));
+      throw UsageError(fmt::format(
+          "--weight '{}': '{}' is not one of the targets given (critical_speed, growth_rate, "
+          "pivot)",
+          w, name));
   }
+}
 
-  const auto algorithm = parse_tune_algorithm(a.algorithm);
+void parse_solver_options(const TuneArgs& a, TuneRequest& q) {
+  const auto algorithm = analysis::parse_tune_algorithm(a.algorithm);
   if (!algorithm)
-    throw UsageError(
-        fmt::format("--algorithm '{}' is not one of: {}", a.algorithm, tune_algorithm_names()));
-  options.algorithm = *algorithm;
-  if (!a.maxeval.empty()) {
-    const double n = parse_number(a.maxeval, "--maxeval");
-    if (n < 1.0 || n > 1e7 || n != std::floor(n))
-      throw UsageError(fmt::format("--maxeval must be an integer in [1, 1e7], got {}", a.maxeval));
-    options.max_evaluations = static_cast<int>(n);
-  }
-  if (!a.xtol.empty()) options.x_tol_rel = positive_number(a.xtol, "--xtol");
+    throw UsageError(fmt::format("--algorithm '{}' is not one of: {}", a.algorithm,
+                                 analysis::tune_algorithm_names()));
+  q.options.algorithm = *algorithm;
+  if (!a.maxeval.empty())
+    q.options.max_evaluations =
+        static_cast<int>(parse_count(a.maxeval, "--maxeval", 1, 10'000'000));
+  if (!a.xtol.empty()) q.options.x_tol_rel = parse_quantity(a.xtol, "--xtol", bounds::kTolerance);
+  if (std::string why; !q.options.is_valid(&why)) throw UsageError("tune: " + why);
+}
 
-  const VesselSpec spec = resolve_spec(a.vessel);  // file/--set errors: exit 1
-  std::vector<FreeParameter> free;
+TuneRequest validate(const TuneArgs& a) {
+  if (a.output.out.empty())
+    throw UsageError("--out FILE is required: the tuned vessel file (TOML) to write");
+  if (a.free.empty())
+    throw UsageError("--free: give at least one added-mass parameter (a11, a22, a33, ...)");
+  for (const auto* list : {&a.free, &a.weights, &a.bounds})
+    if (list->size() > static_cast<std::size_t>(caps::kRepeats))
+      throw UsageError(fmt::format("--free/--weight/--bounds: at most {} each", caps::kRepeats));
+  TuneRequest q;
+  parse_critical_speed_target(a, q);
+  parse_growth_rate_target(a, q);
+  parse_pivot_target(a, q);
+  if (q.targets.empty())
+    throw UsageError(
+        "give at least one target: --target-critical-speed, --target-growth-rate (or "
+        "--target-doubling-time) with --at-speed, or --target-pivot with --at-u and --at-r");
+  parse_weights(a, q);
+  parse_solver_options(a, q);
+  const OutputTarget out(a.output.out, "--out"), history(a.history, "--history");
+  out.check(input_files(a.vessel));
+  history.check(input_files(a.vessel), {&out});
+  return q;
+}
+
+// --free and --bounds resolved against the vessel (aliases a11, a22, ...).
+std::vector<analysis::FreeParameter> free_parameters(const TuneArgs& a, const VesselSpec& spec) {
+  using analysis::resolve_added_mass_key;
+  std::vector<analysis::FreeParameter> free;
+  std::vector<std::string> keys;
   for (const auto& name : a.free) {
     std::string key;
     try {
@@ -228,10 +257,10 @@ void run(const TuneArgs& a) {
     } catch (const InvalidInput& e) {
       throw UsageError(fmt::format("--free '{}': {}", name, e.what()));
     }
-    for (const auto& f : free)
-      if (resolve_added_mass_key(spec, f.name) == key)
-        throw UsageError(fmt::format("--free '{}': parameter {} given twice", name, key));
-    free.push_back(FreeParameter{name});
+    if (std::find(keys.begin(), keys.end(), key) != keys.end())
+      throw UsageError(fmt::format("--free '{}': parameter {} given twice", name, key));
+    keys.push_back(key);
+    free.push_back(analysis::FreeParameter{name});
   }
   for (const auto& text : a.bounds) {
     const Bound b = parse_bound(text);
@@ -241,20 +270,20 @@ void run(const TuneArgs& a) {
     } catch (const InvalidInput& e) {
       throw UsageError(fmt::format("--bounds '{}': {}", text, e.what()));
     }
-    bool found = false;
-    for (auto& f : free) {
-      if (resolve_added_mass_key(spec, f.name) != key) continue;
-      f.lower = b.lo;
-      f.upper = b.hi;
-      found = true;
-    }
-    if (!found)
+    const auto it = std::find(keys.begin(), keys.end(), key);
+    if (it == keys.end())
       throw UsageError(fmt::format("--bounds '{}': '{}' is not a --free parameter", text, b.name));
+    auto& f = free[static_cast<std::size_t>(it - keys.begin())];
+    f.lower = b.lo;
+    f.upper = b.hi;
   }
+  return free;
+}
 
-  TuneResult result = tune(spec, free, targets, options);
-
-  const bool write = result.usable();
+// The tuned vessel (only when usable) and the history, both committed together.
+void write_files(const TuneArgs& a, const analysis::TuneResult& result, bool write) {
+  OutputStream vessel_out(OutputTarget(a.output.out, "--out"));
+  OutputStream history_out(OutputTarget(a.history, "--history"));
   if (write) {
     VesselSpec tuned = result.spec;
     std::string what;
@@ -262,12 +291,31 @@ void run(const TuneArgs& a) {
       what += fmt::format("{}{} = {}", what.empty() ? "" : ", ", t.name, num(t.target));
     tuned.source +=
         fmt::format("; added mass tuned by 'shipstab tune' ({}) for {}", result.algorithm, what);
-    save_vessel(tuned, a.output.out);
+    vessel_out.open();
+    vessel_out.write(vessel_to_toml(tuned));
   }
-  if (!a.history.empty()) write_file_atomically(a.history, history_csv(result));
-  OutputOptions stdout_only;
-  write_output(stdout_only, a.output.json ? json_summary(result, a.output.out, write)
-                                          : text_summary(result, a.output.out, write));
+  if (!a.history.empty()) {
+    history_out.open();
+    history_out.write(history_csv(result));
+  }
+  if (write) vessel_out.commit();
+  if (!a.history.empty()) history_out.commit();
+}
+
+void run(const TuneArgs& a) {
+  using namespace analysis;
+  const TuneRequest q = validate(a);
+  const VesselSpec spec = resolve_spec(a.vessel);  // file/--set errors: exit 1
+  const std::vector<FreeParameter> free = free_parameters(a, spec);
+  const TuneResult result = tune(spec, free, q.targets, q.options);
+  const bool write = result.usable();
+  const Json summary = json_summary(result, a.output.out, write);
+  if (write) {
+    require_finite(summary["parameters"], "tune");
+    require_finite(summary["targets"], "tune");
+  }
+  write_files(a, result, write);
+  write_stdout(a.output.json ? json_text(summary) : text_summary(result, a.output.out, write));
   switch (result.status) {
     case TuneStatus::kTargetsMet:
       return;
@@ -289,7 +337,7 @@ void register_tune(CLI::App& app) {
       "point; writes the tuned vessel file (--out) and prints a summary. The tuned file is only "
       "written when every target is met; a missed target exits 1 and prints the closest point.");
   add_vessel_options(*verb, args->vessel);
-  verb->add_option("--out", args->output.out, "Tuned vessel file to write (TOML), required");
+  add_file_option(*verb, "--out", args->output.out, "Tuned vessel file to write (TOML), required");
   verb->add_flag("--json", args->output.json, "Print the summary as JSON");
   verb->add_option("--free", args->free,
                    "Free parameter (repeatable): a11, a22, a33 (ratios on the idealized ship, "
@@ -324,9 +372,8 @@ void register_tune(CLI::App& app) {
                    "NLopt evaluation budget, integer >= 1 (default 3000)");
   verb->add_option("--xtol", args->xtol,
                    "NLopt relative x tolerance on the normalised parameters, > 0 (default 1e-13)");
-  verb->add_option(
-      "--history", args->history,
-      "Write the objective per evaluation as CSV (evaluation,objective,feasible,keys)");
+  add_file_option(*verb, "--history", args->history,
+                  "Write the objective per evaluation as CSV (evaluation,objective,feasible,keys)");
   verb->callback([args] { run(*args); });
 }
 

@@ -4,7 +4,6 @@
 #include <fmt/format.h>
 
 #include <memory>
-#include <optional>
 
 #include "cli_common.h"
 #include "shipstab/analysis/steady_turn.h"
@@ -15,10 +14,39 @@ namespace {
 struct TurnArgs {
   VesselOptions vessel{};
   OutputOptions output{};
-  std::optional<double> u{}, r{};
+  std::string u{}, r{};
   std::string force{};
   std::string current{};
 };
+
+struct TurnRequest {
+  bool by_speed{false};
+  double u{0.0}, r{0.0};
+  Vec3 force{Vec3::Zero()};
+};
+
+// Every flag, first error first (UsageError naming it), before any work.
+TurnRequest validate(const TurnArgs& a) {
+  TurnRequest q;
+  q.by_speed = !a.u.empty() || !a.r.empty();
+  if (!q.by_speed && a.force.empty())
+    throw UsageError("turn: give either --u and --r, or --force Fu,Fv,Fr");
+  if (q.by_speed && (a.u.empty() || a.r.empty()))
+    throw UsageError(!a.u.empty() ? "--r is required with --u" : "--u is required with --r");
+  if (q.by_speed) {
+    q.u = parse_quantity(a.u, "--u", bounds::kSpeed);
+    q.r = parse_quantity(a.r, "--r", bounds::kYawRate);
+  } else {
+    q.force = parse_vec3(a.force, "--force", kForceBounds);
+  }
+  const Current current = a.current.empty() ? Current{} : parse_current(a.current, "--current");
+  if (current.speed != 0.0)
+    throw InvalidInput(fmt::format(
+        "--current {}: steady turns need no current (the body-frame current rotates in a turn)",
+        a.current));
+  a.output.target().check(input_files(a.vessel));
+  return q;
+}
 
 std::string eigen_text(const analysis::Equilibrium& e) {
   std::string out;
@@ -29,13 +57,10 @@ std::string eigen_text(const analysis::Equilibrium& e) {
   return out;
 }
 
-std::string eigen_json(const analysis::Equilibrium& e) {
-  std::string out = "[";
-  for (const auto& l : e.eigenvalues) {
-    if (out.size() > 1) out += ", ";
-    out += fmt::format("{{\"re\": {}, \"im\": {}}}", json_num(l.real()), json_num(l.imag()));
-  }
-  return out + "]";
+Json eigen_json(const analysis::Equilibrium& e) {
+  Json out = Json::array();
+  for (const auto& l : e.eigenvalues) out.push_back({{"re", l.real()}, {"im", l.imag()}});
+  return out;
 }
 
 std::string equilibrium_text(const analysis::Equilibrium& e, std::string_view indent) {
@@ -49,68 +74,61 @@ std::string equilibrium_text(const analysis::Equilibrium& e, std::string_view in
       num(e.residual));
 }
 
-std::string equilibrium_json(const analysis::Equilibrium& e) {
-  return fmt::format(
-      "{{\"u\": {}, \"v\": {}, \"r\": {}, \"F_u\": {}, \"F_v\": {}, \"F_r\": {}, \"eigenvalues\": "
-      "{}, \"max_real\": {}, \"stability\": {}, \"x_p\": {}, \"residual\": {}}}",
-      json_num(e.nu(0)), json_num(e.nu(1)), json_num(e.nu(2)), json_num(e.force(0)),
-      json_num(e.force(1)), json_num(e.force(2)), eigen_json(e), json_num(e.max_real),
-      json_str(to_string(e.stability)), e.pivot_point ? json_num(*e.pivot_point) : "null",
-      json_num(e.residual));
+Json equilibrium_json(const analysis::Equilibrium& e) {
+  return Json{{"u", e.nu(0)},
+              {"v", e.nu(1)},
+              {"r", e.nu(2)},
+              {"F_u", e.force(0)},
+              {"F_v", e.force(1)},
+              {"F_r", e.force(2)},
+              {"eigenvalues", eigen_json(e)},
+              {"max_real", e.max_real},
+              {"stability", to_string(e.stability)},
+              {"x_p", json_opt(e.pivot_point)},
+              {"residual", e.residual}};
+}
+
+std::string turn_at_speed(const Vessel& vessel, const TurnRequest& q, bool json) {
+  const auto t = analysis::steady_turn(vessel, Current{}, q.u, q.r);
+  if (!t.usable()) throw NumericalFailure("turn --u/--r: " + t.brief_report());
+  const Json j{{"mode", "turn"},
+               {"status", to_string(t.status)},
+               {"iterations", t.iterations},
+               {"evaluations", t.evaluations},
+               {"equilibrium", equilibrium_json(t.equilibrium)}};
+  require_finite(j, "turn");
+  if (json) return json_text(j);
+  return fmt::format("# steady turn at u = {} m/s, r = {} rad/s: {}\n", num(q.u), num(q.r),
+                     t.brief_report()) +
+         equilibrium_text(t.equilibrium, "");
+}
+
+std::string equilibria_under_force(const Vessel& vessel, const TurnRequest& q, bool json) {
+  const auto s = analysis::steady_states(vessel, Current{}, q.force);
+  if (!s.usable()) throw NumericalFailure("turn --force: " + s.brief_report());
+  Json list = Json::array();
+  for (const auto& e : s.equilibria) list.push_back(equilibrium_json(e));
+  const Json j{{"mode", "equilibria"},       {"status", to_string(s.status)},
+               {"starts", s.starts},         {"converged_starts", s.converged_starts},
+               {"iterations", s.iterations}, {"max_residual", s.max_residual},
+               {"equilibria", list}};
+  require_finite(j, "turn");
+  if (json) return json_text(j);
+  std::string out = fmt::format("# equilibria under F = ({}, {}, {}): {}\n", num(q.force(0)),
+                                num(q.force(1)), num(q.force(2)), s.brief_report());
+  for (std::size_t i = 0; i < s.equilibria.size(); ++i)
+    out += fmt::format("equilibrium {}:\n", i + 1) + equilibrium_text(s.equilibria[i], "  ");
+  return out;
 }
 
 void run(const TurnArgs& a) {
-  const bool by_speed = a.u.has_value() || a.r.has_value();
-  if (!by_speed && a.force.empty())
-    throw UsageError("turn: give either --u and --r, or --force Fu,Fv,Fr");
-  if (by_speed && !(a.u && a.r))
-    throw UsageError(a.u ? "--r is required with --u" : "--u is required with --r");
-  check_output_path(a.output.out);
-  const Current current = a.current.empty() ? Current{} : parse_current(a.current, "--current");
-  if (current.speed != 0.0)
-    throw InvalidInput(fmt::format(
-        "--current {}: steady turns need no current (the body-frame current rotates in a turn)",
-        a.current));
+  const TurnRequest q = validate(a);
   const Vessel vessel(resolve_spec(a.vessel));
-  std::string out;
-  if (by_speed) {
-    const auto t = analysis::steady_turn(vessel, current, *a.u, *a.r);
-    if (!t.usable()) throw NumericalFailure("turn --u/--r: " + t.brief_report());
-    if (a.output.json) {
-      out = fmt::format(
-          "{{\"mode\": \"turn\", \"status\": {}, \"iterations\": {}, \"evaluations\": {}, "
-          "\"equilibrium\": {}}}\n",
-          json_str(to_string(t.status)), t.iterations, t.evaluations,
-          equilibrium_json(t.equilibrium));
-    } else {
-      out = fmt::format("# steady turn at u = {} m/s, r = {} rad/s: {}\n", num(*a.u), num(*a.r),
-                        t.brief_report()) +
-            equilibrium_text(t.equilibrium, "");
-    }
-  } else {
-    const Vec3 force = parse_vec3(a.force, "--force");
-    const auto s = analysis::steady_states(vessel, current, force);
-    if (!s.usable()) throw NumericalFailure("turn --force: " + s.brief_report());
-    if (a.output.json) {
-      std::string list;
-      for (const auto& e : s.equilibria) list += (list.empty() ? "" : ", ") + equilibrium_json(e);
-      out = fmt::format(
-          "{{\"mode\": \"equilibria\", \"status\": {}, \"starts\": {}, \"converged_starts\": {}, "
-          "\"iterations\": {}, \"max_residual\": {}, \"equilibria\": [{}]}}\n",
-          json_str(to_string(s.status)), s.starts, s.converged_starts, s.iterations,
-          json_num(s.max_residual), list);
-    } else {
-      out = fmt::format("# equilibria under F = ({}, {}, {}): {}\n", num(force(0)), num(force(1)),
-                        num(force(2)), s.brief_report());
-      for (std::size_t i = 0; i < s.equilibria.size(); ++i)
-        out += fmt::format("equilibrium {}:\n", i + 1) + equilibrium_text(s.equilibria[i], "  ");
-    }
-  }
-  write_output(a.output, out);
+  write_output(a.output, q.by_speed ? turn_at_speed(vessel, q, a.output.json)
+                                    : equilibria_under_force(vessel, q, a.output.json));
 }
 
 }  // namespace
-
 void register_turn(CLI::App& app) {
   auto args = std::make_shared<TurnArgs>();
   auto* verb = app.add_subcommand(
