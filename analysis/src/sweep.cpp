@@ -48,6 +48,8 @@ bool SweepOptions::is_valid(std::string* why) const {
     return fail(fmt::format("u_min = {} must be less than u_max = {}", u_min, u_max));
   if (parameters.size() > 2)
     return fail(fmt::format("at most 2 parameter axes, got {}", parameters.size()));
+  if (parameters.size() == 2 && parameters[0].name == parameters[1].name)
+    return fail(fmt::format("parameter '{}' given twice", parameters[0].name));
   for (const auto& p : parameters) {
     if (!std::isfinite(p.from) || !std::isfinite(p.to))
       return fail(fmt::format("parameter '{}': from and to must be finite", p.name));
@@ -179,8 +181,12 @@ SweepSummary run_sweep(const VesselSpec& base, const SweepOptions& options, cons
   summary.parameter_keys = grid.keys;
   summary.total_points = grid.total;
   // Shard K of N: the contiguous block [K T / N, (K + 1) T / N) of the flattened index.
-  summary.first_index = options.shard_index * grid.total / options.shard_count;
-  summary.end_index = (options.shard_index + 1) * grid.total / options.shard_count;
+  // 128-bit products: K · T overflows a long for a huge shard count N.
+  __extension__ using Wide = __int128;
+  summary.first_index =
+      static_cast<long>(Wide{options.shard_index} * grid.total / options.shard_count);
+  summary.end_index =
+      static_cast<long>(Wide{options.shard_index + 1} * grid.total / options.shard_count);
   const Vessel base_vessel(base);
 
   unsigned threads = options.threads ? options.threads : std::thread::hardware_concurrency();
