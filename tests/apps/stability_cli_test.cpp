@@ -2,6 +2,8 @@
 // stderr, and the numbers against the library.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -167,11 +169,10 @@ TEST(StabilityCli, LinearizeEq21AndEquilibrium) {
   EXPECT_EQ(r.out.find("\"eq21\": null"), std::string::npos) << r.out;
   // eq. (22) eigenvalues printed equal the library's closed form.
   const auto eq22 = *shipstab::analysis::sway_yaw_eigenvalues_closed_form(shipstab::Vessel(), 3.0);
-  const std::regex re("\"eq22\": \\[(-?[0-9.eE+-]+), (-?[0-9.eE+-]+)\\]");
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(r.out, m, re)) << r.out;
-  EXPECT_EQ(std::stod(m[1]), eq22[0]);
-  EXPECT_EQ(std::stod(m[2]), eq22[1]);
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j["eq22"].is_array()) << r.out;
+  EXPECT_EQ(j["eq22"][0].get<double>(), eq22[0]);
+  EXPECT_EQ(j["eq22"][1].get<double>(), eq22[1]);
   // Not an equilibrium without the surge force: exit 1 with one line.
   r = run("linearize --u 3 --equilibrium");
   EXPECT_EQ(r.code, 1);
