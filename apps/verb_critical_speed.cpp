@@ -60,6 +60,7 @@ struct Answer {
   std::string closed_reason;
   std::string range;  ///< "stable", "unstable", "marginal" or "crossing"
   std::optional<double> marginal_at;
+  std::string message;  ///< r.message, or the marginal answer
   std::vector<analysis::CriticalSpeedSensitivity> sens;
 };
 
@@ -83,7 +84,7 @@ Json answer_json(const Answer& a, const analysis::CriticalSpeedOptions& o) {
               {"u_min", o.u_min},
               {"u_max", o.u_max},
               {"sensitivities", sens},
-              {"message", r.message},
+              {"message", a.message},
               {"range", a.range},
               {"marginal_at", json_opt(a.marginal_at)}};
 }
@@ -115,7 +116,7 @@ std::string answer_text(const Answer& a, const analysis::CriticalSpeedOptions& o
                        s.analytic ? num(*s.analytic) : "n/a",
                        s.numeric ? num(*s.numeric) : "n/a (" + s.message + ")");
   }
-  return out + r.message + "\n";
+  return out + a.message + "\n";
 }
 
 void run(const CriticalSpeedArgs& args) {
@@ -124,6 +125,7 @@ void run(const CriticalSpeedArgs& args) {
   Answer a;
   a.r = analysis::critical_speed(vessel, o);
   const auto& r = a.r;
+  a.message = r.message;
   if (r.status == analysis::SolverStatus::kNotConverged ||
       r.status == analysis::SolverStatus::kInvalid)
     throw NumericalFailure("critical speed did not converge: " + r.message);
@@ -139,6 +141,16 @@ void run(const CriticalSpeedArgs& args) {
   } else if (r.kind == analysis::CrossingKind::kNone) {
     a.marginal_at = first_marginal_speed(vessel, o);
     a.range = a.marginal_at ? "marginal" : "stable";
+    if (a.marginal_at) {
+      // The root finder saw no sign change, but "stable" needs max Re(lambda) < -tolerance.
+      a.message = fmt::format(
+          "marginal: max Re(lambda) is 0 within the tolerance at u = {} m/s (no sign change in "
+          "[{}, {}] m/s), not stable throughout",
+          num(*a.marginal_at), num(o.u_min), num(o.u_max));
+      if (!r.closed_form && o.subsystem == analysis::Subsystem::kSwayYaw &&
+          analysis::sway_yaw_matrix_closed_form(vessel, 1.0))
+        a.closed_reason = "a22 <= a11: no sign change of max Re(lambda)";
+    }
   } else {
     a.range = "unstable";
   }
