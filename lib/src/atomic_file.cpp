@@ -60,7 +60,10 @@ void write_file_atomically(const std::filesystem::path& file, std::string_view c
   const fs::path target = resolve_links(file);
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
   // mkstemp in the target folder so the final rename stays within one file system.
-  std::string tmpl = (dir / ("." + target.filename().string() + ".tmp.XXXXXX")).string();
+  std::string name = target.filename().string();  // ".NAME.tmp.XXXXXX" (no operator+: GCC 12
+  name.insert(0, 1, '.');                         // warns -Wrestrict on it)
+  name.append(".tmp.XXXXXX");
+  std::string tmpl = (dir / name).string();
   const int fd = ::mkostemp(tmpl.data(), O_CLOEXEC);
   if (fd < 0) cannot_write(file, errno);
   auto fail = [&](int err) {
