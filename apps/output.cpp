@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <poll.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -62,6 +63,10 @@ int write_all(int fd, std::string_view text) {
     const ssize_t n = ::write(fd, text.data(), text.size());
     if (n < 0) {
       if (errno == EINTR) continue;
+      if (errno == EAGAIN || errno == EWOULDBLOCK) {  // a non-blocking stdout: wait, retry
+        pollfd pfd{fd, POLLOUT, 0};
+        if (::poll(&pfd, 1, -1) >= 0) continue;
+      }
       return errno;
     }
     if (n == 0) return EIO;

@@ -216,7 +216,7 @@ void run(const SimulateOptions& o) {
   const std::string csv = trajectory_csv(result, scenario.input.current);
   if (o.output.out.empty()) {
     write_stdout(csv);
-    if (o.output.json) write_stderr(json_text(summary));
+    if (o.output.json) write_stderr(summary.dump() + "\n");  // one line: stderr
   } else {
     write_output(target, csv);
     write_stdout(o.output.json ? json_text(summary) : summary_text(summary));
