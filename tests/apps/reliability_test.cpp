@@ -301,7 +301,8 @@ TEST_F(Reliability, FifoWrittenInPlace) {
   const std::string args = "sweep --u-min 1 --u-max 8 --n 2000";
   const CliRun direct = run(args);
   ASSERT_EQ(direct.code, 0);
-  const int code = shell("(cat fifo >got.csv &) ; " + cli() + " " + args +
+  // Bounded by timeouts: a writer that replaced the FIFO would leave the reader waiting forever.
+  const int code = shell("(timeout 20 cat fifo >got.csv &) ; timeout 20 " + cli() + " " + args +
                          " --out fifo 2>stderr.txt; rc=$?; sleep 0.2; exit $rc");
   EXPECT_EQ(code, 0) << slurp(p("stderr.txt"));
   EXPECT_EQ(slurp(p("got.csv")), direct.out);
