@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "apps/cli_runner.h"
+#include "shipstab/vessel_io.h"
 
 extern char** environ;
 
@@ -40,7 +41,7 @@ using Snapshot = std::map<std::string, Entry>;
 Snapshot snapshot(const fs::path& dir) {
   Snapshot s;
   for (const auto& e : fs::recursive_directory_iterator(dir)) {
-    const std::string name = fs::relative(e.path(), dir).string();
+    const std::string name = e.path().lexically_relative(dir).string();  // links not followed
     if (name == "stdout.txt" || name == "stderr.txt") continue;
     struct stat st {};
     ::lstat(e.path().c_str(), &st);
@@ -376,6 +377,30 @@ TEST_F(Reliability, ReplacedFileKeepsItsMode) {
     EXPECT_EQ(snapshot(dir_)["out.csv"].mode, mode);
     EXPECT_NE(slurp(p("out.csv")), "old\n");
   }
+}
+
+// The library's writer (report, save_vessel) follows the same file rules.
+TEST_F(Reliability, LibraryWriterKeepsModeLinkAndDevice) {
+  write("m.txt", "old\n");
+  ::chmod(p("m.txt").c_str(), 0604);
+  fs::create_symlink("m.txt", p("link.txt"));
+  ASSERT_EQ(::mknod(p("null").c_str(), S_IFCHR | 0666, makedev(1, 3)), 0);
+  shipstab::write_file_atomically(p("link.txt"), "new\n");
+  shipstab::write_file_atomically(p("null"), "discarded\n");
+  Snapshot s = snapshot(dir_);
+  for (const char* name : {"link.txt", "m.txt", "null"}) ASSERT_TRUE(s.count(name)) << name;
+  EXPECT_EQ(s.at("link.txt").type, "link");
+  EXPECT_EQ(s.at("m.txt").content, "new\n");
+  EXPECT_EQ(s.at("m.txt").mode, 0604u);
+  EXPECT_EQ(s.at("null").type, "chr");
+  const mode_t mask = ::umask(027);
+  shipstab::write_file_atomically(p("fresh.txt"), "x");
+  ::umask(mask);
+  s = snapshot(dir_);
+  ASSERT_TRUE(s.count("fresh.txt"));
+  EXPECT_EQ(s.at("fresh.txt").mode, 0640u);
+  for (const auto& e : fs::directory_iterator(dir_))
+    EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
 }
 
 // ---- Full disk: a small private tmpfs (root), else RLIMIT_FSIZE -----------------------------
