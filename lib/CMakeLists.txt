@@ -8,7 +8,10 @@ add_library(shipstab_model
   src/atomic_file.cpp
   src/toml_util.cpp
   src/model.cpp
-  src/registry.cpp)
+  src/registry.cpp
+  src/models/param_file.cpp
+  src/models/abkowitz.cpp
+  src/models/mmg.cpp)
 add_library(shipstab::model ALIAS shipstab_model)
 set_target_properties(shipstab_model PROPERTIES EXPORT_NAME model OUTPUT_NAME shipstab_model)
 target_include_directories(shipstab_model PUBLIC

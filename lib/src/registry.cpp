@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "forms.h"
+#include "models/parsers.h"
 #include "shipstab/vessel_io.h"
 
 namespace shipstab {
@@ -13,11 +14,17 @@ namespace {
 constexpr forms::FormEntry kForms[] = {
     {"idealized", "the idealized ship of Marley (2020): every parameter follows from L", nullptr},
     {"general", "3-DOF matrix model (Fossen 2011 §6, Treiber 2021): M_RB, M_A, D_l, drag", nullptr},
+    {"abkowitz", "nondimensional derivative model about a design speed (Abkowitz 1964)",
+     forms::parse_abkowitz},
+    {"mmg", "MMG standard method: hull, propeller, rudder (Yasukawa & Yoshimura 2015)",
+     forms::parse_mmg},
 };
 
 constexpr FormInfo kFormInfo[] = {
     {kForms[0].form, kForms[0].description},
     {kForms[1].form, kForms[1].description},
+    {kForms[2].form, kForms[2].description},
+    {kForms[3].form, kForms[3].description},
 };
 
 }  // namespace

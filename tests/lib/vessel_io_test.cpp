@@ -18,6 +18,7 @@
 #include <string>
 
 #include "shipstab/simulation.h"
+#include "shipstab/model/registry.h"
 #include "shipstab/vessel_io.h"
 
 namespace shipstab {
@@ -132,7 +133,7 @@ TEST(VesselFile, ShippedFilesEqualTheSamples) {
   EXPECT_NE(iso_file.source.find("Treiber"), std::string::npos);
 }
 
-TEST(VesselFile, EveryShippedFileStartsWithACommentAndBuildsAVessel) {
+TEST(VesselFile, EveryShippedFileStartsWithACommentAndBuildsAModel) {
   std::size_t count = 0;
   for (const auto& item : fs::directory_iterator(kVessels)) {
     if (item.path().extension() != ".toml") continue;
@@ -141,7 +142,7 @@ TEST(VesselFile, EveryShippedFileStartsWithACommentAndBuildsAVessel) {
     std::string first;
     std::getline(in, first);
     EXPECT_EQ(first.rfind("# ", 0), 0u) << item.path() << " must start with a comment";
-    EXPECT_NO_THROW(Vessel{load_vessel(item.path())}) << item.path();
+    EXPECT_NO_THROW(load_model(item.path())) << item.path();  // any form (registry.h)
   }
   EXPECT_GE(count, 4u);
 }
