@@ -197,6 +197,13 @@ TEST(PublishedShips, Kvlcc2TrimAndNomotoScale) {
   const analysis::NomotoResult nm = analysis::nomoto(*model, 1.179);
   const analysis::NomotoResult nf = analysis::nomoto(*full, 1.179 * s);
   ASSERT_EQ(nm.status, nf.status);
+  // The straight run is a kink (|β_P|, γ_R): both one-sided linearizations are reported.
+  EXPECT_TRUE(nm.kink);
+  EXPECT_TRUE(nm.other_side.K != nm.K || nm.other_side.T3 != nm.T3);
+  std::cout << "[ kvlcc2   ] Nomoto side +1: K " << nm.K << " 1/s, T1 " << nm.T1 << " s, T2 "
+            << nm.T2 << " s, T3 " << nm.T3 << " s, C' " << nm.stability_criterion_prime
+            << "; side -1: K " << nm.other_side.K << ", T1 " << nm.other_side.T1 << ", T2 "
+            << nm.other_side.T2 << ", T3 " << nm.other_side.T3 << ", status " << nm.status << "\n";
   EXPECT_NEAR(nf.K, nm.K / s, 1e-8 * std::abs(nm.K / s));
   if (nm.status == "ok") {
     EXPECT_NEAR(nf.T1, nm.T1 * s, 1e-8 * std::abs(nm.T1 * s));

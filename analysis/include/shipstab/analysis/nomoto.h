@@ -27,12 +27,20 @@ struct NomotoResult {
   double T2{0.0};  ///< [s]
   double T3{0.0};  ///< [s]
   double T{0.0};   ///< T1 + T2 − T3 [s]
-  double stability_criterion{0.0};        ///< C [N² s²]
-  double stability_criterion_prime{0.0};  ///< C' [-]
-  double density{0.0};                    ///< ρ used for C' [kg/m³]
-  bool stable{false};                     ///< C > 0
-  bool complex_poles{false};              ///< (tr A)² < 4 det A: no real T1, T2
-  Vec3 nu{Vec3::Zero()};                  ///< the point
+  double stability_criterion{0.0};             ///< C [N² s²]
+  double stability_criterion_prime{0.0};       ///< C' [-]
+  double density{0.0};                         ///< ρ used for C' [kg/m³]
+  double stability_criterion_other_side{0.0};  ///< C of the side −1 (= C without a kink)
+  bool stable{false};                          ///< C > 0 on both sides
+  bool complex_poles{false};                   ///< (tr A)² < 4 det A: no real T1, T2
+  /// The force has a kink at the point (an MMG model's straight run): the numbers above are
+  /// the side +1 linearization, `other_side` the side −1 one (Model::force_jacobians).
+  bool kink{false};
+  struct Indices {
+    double K, T1, T2, T3, T;
+  };
+  Indices other_side{};
+  Vec3 nu{Vec3::Zero()};  ///< the point
   InputVec input{};
   std::string status{"ok"};  ///< "ok", "complex-poles", or the trim status
 };
