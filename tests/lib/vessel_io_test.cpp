@@ -17,8 +17,8 @@
 #include <sstream>
 #include <string>
 
-#include "shipstab/simulation.h"
 #include "shipstab/model/registry.h"
+#include "shipstab/simulation.h"
 #include "shipstab/vessel_io.h"
 
 namespace shipstab {
