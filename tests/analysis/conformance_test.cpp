@@ -220,6 +220,26 @@ TEST_P(Conformance, GalileanInvarianceInUniformCurrent) {
   }
 }
 
+// ∂ν̇/∂ν in a current (the model's velocity_jacobian, K ν̇_c included) equals central
+// differences of acceleration().
+TEST_P(Conformance, VelocityJacobianInCurrentEqualsCentralDifferences) {
+  auto rng = test::seeded_rng(1105);
+  const double u = GetParam().speed, l = model_->length();
+  for (int trial = 0; trial < 20; ++trial) {
+    const State s = random_state(rng);
+    const Current current{0.3 * u * test::uniform(rng, 0.0, 1.0), test::uniform(rng, -3.0, 3.0)};
+    const double psi = test::uniform(rng, -3.0, 3.0);
+    const Mat3 analytic = model_->velocity_jacobian(current, psi, s.nu, s.input);
+    const Mat3 numeric = test::central_difference_jacobian<3, 3>(
+        [&](const Vec3& nu) { return model_->acceleration(current, psi, nu, s.input); }, s.nu, 1e-6,
+        u / l);
+    EXPECT_LT(test::scaled_jacobian_error(analytic, numeric, Vec3(u, u, u / l)), 2e-6)
+        << "trial " << trial << "\n"
+        << analytic << "\n"
+        << numeric;
+  }
+}
+
 // Where the model has a kink at the straight trim (MMG: |β_P|, γ_R switch at β = 0) the
 // one-sided Jacobians differ and linearize_model reports both; a smooth model reports none.
 TEST_P(Conformance, KinksAtStraightTrimAreReported) {
