@@ -169,6 +169,8 @@ TEST(Mmg, FroudeScalingBetweenTheKvlcc2Files) {
   const double lambda = full->length() / model->length();
   EXPECT_NEAR(lambda, 45.714, 1e-9);
   EXPECT_NEAR(model->get("scale"), 1.0 / lambda, 1e-12);
+  EXPECT_NEAR(dynamic_cast<const MmgModel&>(*model).full_scale_length(), full->length(), 1e-9);
+  EXPECT_EQ(dynamic_cast<const MmgModel&>(*full).full_scale_length(), full->length());
   const double s = std::sqrt(lambda);
   const Vec3 nu_m(1.1, -0.05, 0.02);
   const Vec3 nu_f(nu_m(0) * s, nu_m(1) * s, nu_m(2) / s);
