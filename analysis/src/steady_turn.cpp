@@ -9,6 +9,9 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <tuple>
+
+#include "shipstab/analysis/trim.h"
 
 namespace shipstab::analysis {
 
@@ -85,6 +88,7 @@ Equilibrium make_equilibrium(const Vessel& vessel, const Vec3& nu, const Vec3& f
   e.stability_sway_yaw = classify(sy_real, sy_scale);
   e.pivot_point = pivot_point(nu);
   e.residual = relative_residual(vessel, nu, force);
+  e.input = vessel.input_with_force(force);
   return e;
 }
 
@@ -311,6 +315,207 @@ SteadyStatesResult steady_states(const Vessel& vessel, const Current& current, c
   } else {
     result.status = EquilibriumStatus::kConverged;
   }
+  return result;
+}
+
+// ---- Any model --------------------------------------------------------------------------
+
+namespace {
+
+Vec3 accel_scale(const Model& model, double u) {
+  const double speed = std::max(1.0, std::abs(u));
+  const double length = model.length();
+  return Vec3(speed * speed / length, speed * speed / length, speed * speed / (length * length));
+}
+
+void require_inputs(const Model& model, const InputVec& input, std::string_view context) {
+  if (input.size() != model.input_count())
+    throw InvalidInput(fmt::format("{}: expected {} input values ({}), got {}", context,
+                                   model.input_count(), model.input_names(), input.size()));
+  if (!input.allFinite()) throw InvalidInput(fmt::format("{}: inputs must be finite", context));
+}
+
+// Eigenvalues (sorted, descending real part), max Re λ of the 3×3 and of the sway–yaw block.
+struct SideSpectrum {
+  std::vector<std::complex<double>> eigenvalues;
+  double max_real, scale, sy_real, sy_scale;
+};
+
+SideSpectrum side_spectrum(const Mat3& a) {
+  SideSpectrum s;
+  s.eigenvalues = sorted_eigenvalues(a);
+  s.scale = 0.0;
+  for (const auto& l : s.eigenvalues) s.scale = std::max(s.scale, std::abs(l));
+  s.max_real = s.eigenvalues.front().real();
+  const Eigen::Matrix2d block = a.block<2, 2>(1, 1);
+  std::tie(s.sy_real, s.sy_scale) = spectrum_extent(block);
+  return s;
+}
+
+// Stable only when both sides are; unstable when either is.
+Stability both_sides(Stability a, Stability b) {
+  if (a == Stability::kUnstable || b == Stability::kUnstable) return Stability::kUnstable;
+  if (a == Stability::kStable && b == Stability::kStable) return Stability::kStable;
+  return Stability::kUndetermined;
+}
+
+}  // namespace
+
+double scaled_residual(const Model& model, const Vec3& nu, const InputVec& input) {
+  const Vec3 nu_dot = model.acceleration(Current{}, 0.0, nu, input);
+  return nu_dot.cwiseQuotient(accel_scale(model, nu(0))).cwiseAbs().maxCoeff();
+}
+
+Equilibrium make_equilibrium(const Model& model, const Vec3& nu, const InputVec& input) {
+  if (const auto* vessel = dynamic_cast<const Vessel*>(&model))
+    return make_equilibrium(*vessel, nu, model.external_force(input));
+  Equilibrium e;
+  e.nu = nu;
+  e.input = input;
+  e.force = model.external_force(input);
+  const SideSpectrum plus = side_spectrum(model.velocity_jacobian(Current{}, 0.0, nu, input, +1));
+  e.eigenvalues = plus.eigenvalues;
+  e.max_real = plus.max_real;
+  e.stability = classify(plus.max_real, plus.scale);
+  e.max_real_sway_yaw = plus.sy_real;
+  e.stability_sway_yaw = classify(plus.sy_real, plus.sy_scale);
+  e.kink = model.has_kink(nu, nu, input);
+  if (e.kink) {
+    const SideSpectrum minus =
+        side_spectrum(model.velocity_jacobian(Current{}, 0.0, nu, input, -1));
+    e.eigenvalues_other_side = minus.eigenvalues;
+    e.max_real = std::max(e.max_real, minus.max_real);
+    e.stability = both_sides(e.stability, classify(minus.max_real, minus.scale));
+    e.max_real_sway_yaw = std::max(e.max_real_sway_yaw, minus.sy_real);
+    e.stability_sway_yaw =
+        both_sides(e.stability_sway_yaw, classify(minus.sy_real, minus.sy_scale));
+  }
+  e.pivot_point = pivot_point(nu);
+  e.residual = scaled_residual(model, nu, input);
+  return e;
+}
+
+SteadyTurnResult steady_turn(const Model& model, const Current& current, double u, double r,
+                             const SteadyTurnOptions& options) {
+  if (const auto* vessel = dynamic_cast<const Vessel*>(&model))
+    return steady_turn(*vessel, current, u, r, options);
+  require_no_current(current);
+  require_finite(u, "steady turn: surge speed u");
+  require_finite(r, "steady turn: yaw rate r");
+  std::string why;
+  if (!options.is_valid(&why)) throw InvalidInput("steady turn options: " + why);
+  const TrimResult t = trim(model, model.turn_trim_request(u, r));
+  SteadyTurnResult result;
+  result.iterations = t.iterations;
+  result.evaluations = t.iterations + 1;
+  result.equilibrium = make_equilibrium(model, t.nu, t.input);
+  result.residual = t.residual;
+  result.status = t.usable() ? EquilibriumStatus::kConverged : EquilibriumStatus::kNotConverged;
+  if (!t.usable()) result.message = t.brief_report();
+  return result;
+}
+
+EquilibriumStatus solve_equilibrium(const Model& model, const InputVec& input, Vec3& nu,
+                                    double tolerance, int max_iterations, int* iterations) {
+  const Current none{};
+  auto converged = [&] { return scaled_residual(model, nu, input) <= tolerance; };
+  Vec3 a = model.acceleration(none, 0.0, nu, input);
+  for (int it = 0; it < max_iterations; ++it) {
+    if (!a.allFinite() || !nu.allFinite()) return EquilibriumStatus::kNotConverged;
+    if (converged()) return EquilibriumStatus::kConverged;
+    ++*iterations;
+    const Eigen::FullPivLU<Mat3> lu(model.velocity_jacobian(none, 0.0, nu, input, +1));
+    if (!lu.isInvertible()) return EquilibriumStatus::kNotConverged;
+    const Vec3 step = lu.solve(-a);
+    const Vec3 scale = accel_scale(model, nu(0));
+    const double norm0 = a.cwiseQuotient(scale).norm();
+    bool accepted = false;
+    for (double lambda = 1.0; lambda > 1e-12 && !accepted; lambda *= 0.5) {
+      const Vec3 trial = nu + lambda * step;
+      const Vec3 a_trial = model.acceleration(none, 0.0, trial, input);
+      if (a_trial.allFinite() &&
+          a_trial.cwiseQuotient(scale).norm() < (1.0 - 1e-4 * lambda) * norm0) {
+        nu = trial;
+        a = a_trial;
+        accepted = true;
+      }
+    }
+    if (!accepted) break;
+  }
+  return converged() ? EquilibriumStatus::kConverged : EquilibriumStatus::kNotConverged;
+}
+
+std::optional<double> straight_speed(const Model& model, const InputVec& input) {
+  if (const auto* vessel = dynamic_cast<const Vessel*>(&model))
+    return straight_speed(*vessel, model.external_force(input)(0));
+  if (input.size() != model.input_count() || !input.allFinite()) return std::nullopt;
+  // −τ_u increases with u where surge drag dominates.
+  auto surge = [&](double u) {
+    return -model.force(Vec3(u, 0.0, 0.0), Vec3(u, 0.0, 0.0), input)(0);
+  };
+  int iterations = 0, evaluations = 0;
+  return monotone_root(surge, 1.0, 0.5, 200, 200, &iterations, &evaluations);
+}
+
+namespace {
+
+// Starts of (b) for a model other than the Vessel: straight motion at u0 and the turn trims at
+// u0 for r = ±r_max k/n (their ν; (u0, 0, r) where a trim fails).
+std::vector<Vec3> model_starts(const Model& model, double u0, const SteadyStatesOptions& o) {
+  std::vector<Vec3> starts{Vec3(u0, 0.0, 0.0)};
+  for (int k = 1; k <= o.n_turn_starts; ++k) {
+    for (const double sign : {1.0, -1.0}) {
+      const double r = sign * o.r_max * k / o.n_turn_starts;
+      const TrimResult t = trim(model, model.turn_trim_request(u0, r));
+      starts.push_back(t.nu.allFinite() && t.status != TrimStatus::kSingular ? t.nu
+                                                                             : Vec3(u0, 0.0, r));
+    }
+  }
+  return starts;
+}
+
+}  // namespace
+
+SteadyStatesResult steady_states(const Model& model, const Current& current, const InputVec& input,
+                                 const SteadyStatesOptions& options) {
+  if (const auto* vessel = dynamic_cast<const Vessel*>(&model)) {
+    require_inputs(model, input, "steady states");
+    return steady_states(*vessel, current, model.external_force(input), options);
+  }
+  require_no_current(current);
+  require_inputs(model, input, "steady states");
+  std::string why;
+  if (!options.is_valid(&why)) throw InvalidInput("steady states options: " + why);
+
+  SteadyStatesResult result;
+  const double u0 = straight_speed(model, input).value_or(1.0);
+  const double us = std::max(1.0, std::abs(u0));
+  const double rs = us / (0.25 * model.length());
+  auto same = [&](const Vec3& a, const Vec3& b) {
+    const Vec3 d = a - b;
+    return std::abs(d(0)) / us < options.dedup_tolerance &&
+           std::abs(d(1)) / us < options.dedup_tolerance &&
+           std::abs(d(2)) / rs < options.dedup_tolerance;
+  };
+  for (Vec3 nu : model_starts(model, u0, options)) {
+    ++result.starts;
+    if (solve_equilibrium(model, input, nu, options.tolerance, options.max_iterations,
+                          &result.iterations) != EquilibriumStatus::kConverged)
+      continue;
+    ++result.converged_starts;
+    if (std::none_of(result.equilibria.begin(), result.equilibria.end(),
+                     [&](const Equilibrium& e) { return same(e.nu, nu); }))
+      result.equilibria.push_back(make_equilibrium(model, nu, input));
+  }
+  std::sort(result.equilibria.begin(), result.equilibria.end(),
+            [](const Equilibrium& a, const Equilibrium& b) { return a.nu(2) < b.nu(2); });
+  for (const auto& e : result.equilibria)
+    result.max_residual = std::max(result.max_residual, e.residual);
+  result.status =
+      result.equilibria.empty() ? EquilibriumStatus::kNotConverged : EquilibriumStatus::kConverged;
+  if (result.equilibria.empty())
+    result.message = fmt::format("no start of {} converged to an equilibrium under inputs ({})",
+                                 result.starts, model.input_names());
   return result;
 }
 

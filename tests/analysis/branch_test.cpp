@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "analysis/rudder_ship.h"
+
 namespace shipstab::analysis {
 namespace {
 
@@ -153,6 +155,106 @@ TEST(Branch, StepUnderflowIsAStatus) {
   const auto b = continue_branch(vessel, Current{}, o);
   EXPECT_FALSE(b.usable());
   EXPECT_FALSE(b.message.empty());
+}
+
+// The numbers the idealized ship gives at u = 6 m/s, fixed speed (kept by the generalization).
+TEST(Branch, IdealizedShipFoldsAtSixMetresPerSecond) {
+  const Vessel vessel;
+  BranchOptions o;
+  o.u = 6.0;
+  const auto b = continue_branch(vessel, Current{}, o);
+  ASSERT_TRUE(b.usable()) << b.brief_report();
+  ASSERT_EQ(b.folds.size(), 2u);
+  EXPECT_FALSE(b.general);
+  EXPECT_EQ(b.input, "F_r");
+  EXPECT_NEAR(b.folds[0].equilibrium.nu(2), -0.0056549, 5e-7);
+  EXPECT_NEAR(b.folds[1].equilibrium.nu(2), 0.0056549, 5e-7);
+  EXPECT_NEAR(b.folds[0].value, 5.2278e5, 50.0);
+  EXPECT_NEAR(b.folds[1].value, -5.2278e5, 50.0);
+  EXPECT_EQ(b.folds[0].value, b.folds[0].equilibrium.force(2));
+  EXPECT_NEAR(*b.loop_width, 1.0456e6, 100.0);
+  // The same through the Model overload, and with from/to bounding F_r inside the folds.
+  const auto m = continue_branch(static_cast<const Model&>(vessel), Current{}, o);
+  ASSERT_EQ(m.folds.size(), 2u);
+  EXPECT_EQ(m.folds[1].value, b.folds[1].value);
+  EXPECT_EQ(m.points.size(), b.points.size());
+  o.from = -3e5;
+  o.to = 3e5;
+  const auto bounded = continue_branch(vessel, Current{}, o);
+  ASSERT_TRUE(bounded.usable()) << bounded.brief_report();
+  EXPECT_TRUE(bounded.folds.empty());
+  for (const auto& p : bounded.points) EXPECT_LE(std::abs(p.value), 3e5);
+}
+
+// branch in δ of a pure-moment rudder (F_r = N_δ δ) with F_u held at the straight-motion trim of
+// u = 6 m/s is the Vessel's fixed-thrust branch in F_r with that thrust, mapped through N_δ.
+TEST(BranchModel, DeltaBranchOfAMomentRudderIsTheFixedThrustBranchInFr) {
+  const test::RudderShip ship = test::moment_rudder_ship();
+  const Vessel vessel;
+  BranchOptions o;
+  o.input = "delta";
+  o.u = 6.0;
+  o.r_max = 0.08;
+  const auto b = continue_branch(ship, Current{}, o);
+  ASSERT_TRUE(b.usable()) << b.brief_report();
+  EXPECT_TRUE(b.general);
+  BranchOptions v;
+  v.mode = BranchMode::kFixedThrust;
+  v.thrust = steady_force(vessel, Vec3(6.0, 0.0, 0.0))(0);
+  v.r_max = 0.08;
+  const auto x = continue_branch(vessel, Current{}, v);
+  ASSERT_TRUE(x.usable()) << x.brief_report();
+  ASSERT_EQ(b.folds.size(), 2u) << b.brief_report();
+  ASSERT_EQ(x.folds.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_TRUE(b.folds[i].located);
+    EXPECT_NEAR(ship.n_delta() * b.folds[i].value, x.folds[i].value,
+                1e-7 * std::abs(x.folds[i].value));
+    EXPECT_NEAR(b.folds[i].equilibrium.nu(2), x.folds[i].equilibrium.nu(2), 1e-9);
+    EXPECT_NEAR(b.folds[i].equilibrium.nu(0), x.folds[i].equilibrium.nu(0), 1e-8);
+    EXPECT_EQ(b.folds[i].before, x.folds[i].before);
+    EXPECT_EQ(b.folds[i].after, x.folds[i].after);
+  }
+  EXPECT_NEAR(ship.n_delta() * *b.loop_width, *x.loop_width, 1e-7 * *x.loop_width);
+  for (const auto& p : b.points) {
+    EXPECT_LE(p.equilibrium.residual, 1e-10);  // τ = 0 along the branch
+    EXPECT_EQ(p.equilibrium.input(0), p.value);
+    EXPECT_EQ(p.equilibrium.input(1), v.thrust);
+  }
+}
+
+// The stern rudder: two folds (the reverse-spiral loop in δ) above the critical speed
+// (4.558 m/s), none below; τ = 0 at every point; from/to bound δ.
+TEST(BranchModel, SternRudderHasTwoFoldsAboveTheCriticalSpeedAndNoneBelow) {
+  const test::RudderShip ship = test::stern_rudder_ship();
+  BranchOptions o;
+  o.input = "delta";
+  o.r_max = 0.05;
+  for (const double u : {3.0, 4.0, 5.5, 7.0}) {
+    o.u = u;
+    const auto b = continue_branch(ship, Current{}, o);
+    ASSERT_TRUE(b.usable()) << b.brief_report();
+    EXPECT_EQ(b.folds.size(), u > 4.558 ? 2u : 0u) << "u = " << u;
+    for (const auto& p : b.points) {
+      EXPECT_LE(ship.acceleration(Current{}, 0.0, p.equilibrium.nu, p.equilibrium.input).norm(),
+                1e-10);
+    }
+    if (b.folds.size() == 2) {
+      EXPECT_GT(b.folds[0].value, 0.0);  // the r < 0 fold needs δ > 0: the loop
+      EXPECT_NEAR(b.folds[0].value, -b.folds[1].value, 1e-9);
+      EXPECT_NEAR(*b.loop_width, 2.0 * b.folds[0].value, 1e-9);
+    }
+  }
+  o.u = 6.0;
+  o.from = -0.001;
+  o.to = 0.001;
+  const auto bounded = continue_branch(ship, Current{}, o);
+  ASSERT_TRUE(bounded.usable()) << bounded.brief_report();
+  for (const auto& p : bounded.points) EXPECT_LE(std::abs(p.value), 0.001);
+  o.input = "rpm";
+  EXPECT_THROW((void)continue_branch(ship, Current{}, o), InvalidInput);
+  o.input = "delta";
+  EXPECT_THROW((void)continue_branch(Vessel(), Current{}, o), InvalidInput);  // no rudder
 }
 
 }  // namespace

@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "analysis/rudder_ship.h"
+
 namespace shipstab::analysis {
 namespace {
 
@@ -119,6 +121,25 @@ TEST(Pivot, SeriesWithCurrentFlagsZeroYawRateAndUsesRelativeSway) {
   PivotSeriesOptions strict;
   strict.min_yaw_rate = 1.0;  // every |r| is below 1 rad/s: all undefined
   for (const auto& p : pivot_series(sim, in.current, strict)) EXPECT_FALSE(p.x_p.has_value());
+}
+
+// Pivot along turns of a model that is not a Vessel: the pure-moment rudder ship's turns are the
+// Vessel's (v equal), and x_p_linear, the r → 0 limit −dv/dr, is eq. (27) m11 u / d22.
+TEST(PivotModel, RudderShipPivotEqualsTheVesselsAndTheLinearLimitIsEq27) {
+  const test::RudderShip ship = test::moment_rudder_ship();
+  const Vessel vessel;
+  const auto m = pivot_along_turns(ship, Current{}, 6.0, 0.02, 4);
+  const auto x = pivot_along_turns(vessel, Current{}, 6.0, 0.02, 4);
+  ASSERT_TRUE(m.usable()) << m.message;
+  ASSERT_EQ(m.points.size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(m.points[i].r, x.points[i].r);
+    EXPECT_NEAR(m.points[i].x_p, x.points[i].x_p, 1e-7);
+    EXPECT_EQ(m.points[i].x_pr, m.points[i].x_p);
+    EXPECT_LE(m.points[i].residual, 1e-11);
+  }
+  EXPECT_NEAR(m.points[0].x_p_linear, kM11 * 6.0 / kShip.d22, 1e-5 * 63.0);  // 63.0 m
+  EXPECT_NEAR(m.points[3].x_p, 43.8, 0.05);  // r = 0.02 rad/s: "closer to COG" (README)
 }
 
 }  // namespace

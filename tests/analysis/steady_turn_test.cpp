@@ -5,7 +5,9 @@
 
 #include <cmath>
 
+#include "analysis/rudder_ship.h"
 #include "numdiff.h"
+#include "shipstab/analysis/trim.h"
 
 namespace shipstab::analysis {
 namespace {
@@ -208,6 +210,123 @@ TEST(SteadyStates, EquilibriumJacobianIsTheForceJacobian) {
   const Mat3 a = velocity_jacobian(vessel, Current{}, op);
   const Mat3 expected = -vessel.mass_matrix_inverse() * jf;
   EXPECT_LT(test::scaled_jacobian_error(a, expected, Vec3(3.0, 1.0, 0.05)), 1e-6);
+}
+
+// ---- Any model: a rudder ship that is not a Vessel ------------------------------------------
+
+double surge_drag(double u) {
+  return steady_force(Vessel(), Vec3(u, 0.0, 0.0))(0);
+}
+
+// Under fixed inputs (δ, F_u) the rudder ship is the Vessel under the force
+// (F_u, Y_δ δ, N_δ δ): the same equilibria (header of rudder_ship.h), each with τ = 0.
+TEST(SteadyStatesModel, RudderShipAtFixedDeltaEqualsVesselUnderTheEquivalentForce) {
+  const test::RudderShip ship = test::stern_rudder_ship();
+  const Vessel vessel;
+  for (const double delta : {0.0, 0.004, 0.05, -0.2}) {
+    const InputVec in = ship.inputs_of(delta, surge_drag(6.0));
+    const auto s = steady_states(ship, Current{}, in);
+    const Vec3 force(in(1), ship.y_delta() * delta, ship.n_delta() * delta);
+    const auto expected = steady_states(vessel, Current{}, force);
+    ASSERT_TRUE(s.usable()) << s.brief_report();
+    ASSERT_TRUE(expected.usable()) << expected.brief_report();
+    ASSERT_EQ(s.equilibria.size(), expected.equilibria.size()) << "delta = " << delta;
+    for (std::size_t i = 0; i < s.equilibria.size(); ++i) {
+      const auto& e = s.equilibria[i];
+      const auto& x = expected.equilibria[i];
+      EXPECT_NEAR(e.nu(0), x.nu(0), 1e-9 * std::abs(x.nu(0)));
+      EXPECT_NEAR(e.nu(1), x.nu(1), 1e-9 * x.nu.norm());
+      EXPECT_NEAR(e.nu(2), x.nu(2), 1e-9 * x.nu.norm() / 100.0);
+      EXPECT_EQ(e.stability, x.stability);
+      EXPECT_NEAR(e.max_real, x.max_real, 1e-8 * std::abs(x.eigenvalues.back()));
+      EXPECT_LE(e.residual, 1e-12);  // τ = 0: scaled |ν̇|
+      EXPECT_LE(ship.acceleration(Current{}, 0.0, e.nu, in).norm(), 1e-13);
+      EXPECT_EQ(e.input, in);
+    }
+  }
+  // Above the critical speed at δ = 0: straight motion and the two mirror-image turns.
+  const auto zero = steady_states(ship, Current{}, ship.inputs_of(0.0, surge_drag(6.0)));
+  EXPECT_EQ(zero.equilibria.size(), 3u);
+  EXPECT_THROW((void)steady_states(ship, Current{}, InputVec::Zero(3)), InvalidInput);
+}
+
+// (a) on a model: the turn trim (v, F_u, δ free). With a pure-moment rudder it is the Vessel's
+// steady turn with N_δ δ = F_r; with the stern rudder τ = 0 and the sway balance includes Y_δ δ.
+TEST(SteadyTurnModel, TurnTrimOfARudderShipIsTheVesselTurn) {
+  const Vessel vessel;
+  const test::RudderShip moment = test::moment_rudder_ship();
+  for (const double r : {-0.02, 0.004, 0.03}) {
+    const auto t = steady_turn(moment, Current{}, 6.0, r);
+    const auto x = steady_turn(vessel, Current{}, 6.0, r);
+    ASSERT_TRUE(t.usable()) << t.brief_report();
+    EXPECT_NEAR(t.equilibrium.nu(1), x.equilibrium.nu(1), 1e-9);
+    EXPECT_NEAR(moment.n_delta() * t.equilibrium.input(0), x.equilibrium.force(2),
+                1e-7 * std::abs(x.equilibrium.force(2)));
+    EXPECT_NEAR(t.equilibrium.input(1), x.equilibrium.force(0),
+                1e-7 * std::abs(x.equilibrium.force(0)));
+    EXPECT_EQ(t.equilibrium.stability_sway_yaw, x.equilibrium.stability_sway_yaw);
+    if (std::abs(r) >= 0.02) {
+      EXPECT_GT(t.equilibrium.input(0) * r, 0.0);  // δ > 0 turns to starboard
+    }
+  }
+  const test::RudderShip stern = test::stern_rudder_ship();
+  const auto t = steady_turn(stern, Current{}, 6.0, 0.02);
+  ASSERT_TRUE(t.usable()) << t.brief_report();
+  EXPECT_LE(stern.acceleration(Current{}, 0.0, t.equilibrium.nu, t.equilibrium.input).norm(),
+            1e-12);
+  EXPECT_NEAR(t.equilibrium.nu(0), 6.0, 0.0);
+  EXPECT_NEAR(t.equilibrium.nu(2), 0.02, 0.0);
+  // The turn at r = 0.1 rad/s needs δ beyond the rudder's ±0.6 rad: a status, not a number.
+  const auto hard = steady_turn(stern, Current{}, 6.0, 0.1);
+  EXPECT_FALSE(hard.usable());
+  EXPECT_FALSE(hard.message.empty());
+}
+
+// Kink rule: the yaw moment −c u |v| has one-sided ∂τ_r/∂v = ∓c u at v = 0. With
+// c = a22 − a11 the sway–yaw block at straight motion is, side s = ±1,
+//   A_s = [[−d22/m22, −m11 u/m22], [−(1 + s)(a22 − a11) u/m33, −d33/m33]]:
+// side +1 doubles the Munk moment (critical speed u_c/√2 = 3.22 m/s), side −1 cancels it.
+TEST(EquilibriumModel, KinkPointIsStableOnlyWhenBothSidesAre) {
+  const double c = kShip.a22 - kShip.a11;
+  const test::RudderShip ship(0.0, 1.0e7, c);
+  const double m22 = kShip.mass + kShip.a22, m33 = kShip.iz + kShip.a33;
+  auto max_real = [&](double u, double s) {
+    Eigen::Matrix2d a;
+    a << -kShip.d22 / m22, -kM11 * u / m22, -(1.0 + s) * c * u / m33, -kShip.d33 / m33;
+    return sorted_eigenvalues(a).front().real();
+  };
+  for (const double u : {3.0, 4.0}) {
+    const auto straight = trim_straight(ship, u);
+    ASSERT_TRUE(straight.usable()) << straight.brief_report();
+    EXPECT_EQ(straight.nu(1), 0.0);
+    const Equilibrium e = make_equilibrium(ship, straight.nu, straight.input);
+    ASSERT_TRUE(e.kink);
+    ASSERT_EQ(e.eigenvalues_other_side.size(), 3u);
+    const double plus = max_real(u, 1.0), minus = max_real(u, -1.0);
+    EXPECT_NEAR(e.max_real_sway_yaw, std::max(plus, minus), 1e-12);
+    // The sway–yaw eigenvalue of side −1 is among the 3×3 eigenvalues of that side.
+    double nearest = 1.0;
+    for (const auto& l : e.eigenvalues_other_side)
+      nearest = std::min(nearest, std::abs(l - std::complex<double>(minus, 0.0)));
+    EXPECT_LT(nearest, 1e-12);
+    EXPECT_LT(minus, 0.0);
+    if (u == 3.0) {
+      EXPECT_LT(plus, 0.0);
+      EXPECT_EQ(e.stability, Stability::kStable);
+    } else {
+      EXPECT_GT(plus, 0.0);  // side +1 unstable, side −1 stable
+      EXPECT_EQ(e.stability, Stability::kUnstable);
+      EXPECT_EQ(e.stability_sway_yaw, Stability::kUnstable);
+    }
+    const auto lin = linearize_model(ship, Current{}, 0.0, straight.nu, straight.input);
+    EXPECT_TRUE(lin.kink);
+    EXPECT_NEAR(lin.A(2, 1) - lin.A_other_side(2, 1), -2.0 * c * u / m33, 1e-15);
+  }
+  // Away from v = 0 there is no kink.
+  const auto turn = steady_turn(ship, Current{}, 4.0, 0.01);
+  ASSERT_TRUE(turn.usable()) << turn.brief_report();
+  EXPECT_FALSE(turn.equilibrium.kink);
+  EXPECT_TRUE(turn.equilibrium.eigenvalues_other_side.empty());
 }
 
 }  // namespace

@@ -14,6 +14,20 @@
 // R_s = U_s / (4 sqrt(M_33/M_11)), forces by M_11 U_s R_s, moment by M_33 R_s²); the arclength s
 // reported is in those scaled units [-].
 //
+// Continuation in any named input (BranchOptions::input; "F_r" is the case above). For the
+// matrix Vessel and F_r the two modes above run exactly as described. For any other input or
+// model the unknowns are z = (u, v, r, λ) with λ the continued input and every other input held
+// (BranchOptions::held; by default the inputs of the straight-motion trim at u, trim_straight,
+// for kFixedSpeed — u is then only the start speed — or the default inputs with F_u = thrust
+// for kFixedThrust), and G(z) = ν̇(ν, input) = 0 without current (3 equations). Scaling: speeds
+// by U_s = max(1 m/s, |u0|), the yaw rate by U_s / L, G by the characteristic accelerations
+// (U_s²/L, U_s²/L, U_s²/L²), and λ by the amount that makes a characteristic acceleration,
+// λ_s = 1 / max_i(|∂ν̇_i/∂λ| / a_i) at the start (or half the input's range where the input does
+// not act there, else 1). The start is the equilibrium under the held inputs at λ0 = the held
+// value clamped to [from, to], found by Newton from straight motion (straight_speed). Folds are
+// sign changes of dλ/ds; the loop width is |λ_fold1 − λ_fold2| in the input's unit. The r(δ)
+// curve of a rudder angle δ is the spiral curve (folds: the reverse-spiral loop).
+//
 // Above the critical speed straight motion is unstable and r(F_r) is S-shaped with two folds (the
 // reverse-spiral hysteresis loop of width |F_r,fold1 − F_r,fold2|); below it there are none.
 #pragma once
@@ -24,6 +38,7 @@
 #include <vector>
 
 #include "shipstab/analysis/steady_turn.h"
+#include "shipstab/model/model.h"
 
 namespace shipstab::analysis {
 
@@ -42,6 +57,15 @@ struct BranchOptions {
   /// The branch stops where F_r leaves [fr_min, fr_max] [N m]; default unbounded.
   double fr_min{-std::numeric_limits<double>::infinity()};
   double fr_max{std::numeric_limits<double>::infinity()};
+  /// The continued input (any name of Model::inputs()), default "F_r".
+  std::string input{"F_r"};
+  /// The branch stops where the continued input leaves [from, to] (its unit); for F_r the
+  /// intersection with [fr_min, fr_max] applies. Default unbounded (the input's own range).
+  double from{-std::numeric_limits<double>::infinity()};
+  double to{std::numeric_limits<double>::infinity()};
+  /// Values of every input held along the branch (the continued one: its start value) for the
+  /// general continuation (see the header comment); nullopt: from the mode.
+  std::optional<InputVec> held{};
   /// The branch stops where |r| exceeds r_max [rad/s], domain (0, +Inf), default 0.1.
   double r_max{0.1};
   /// Scaled arclength steps [-]: first, smallest (below it: step underflow), largest.
@@ -62,14 +86,16 @@ struct BranchOptions {
 struct BranchPoint {
   double s{0.0};              ///< scaled arclength from the straight-motion start [-]
   Equilibrium equilibrium{};  ///< nu, force (F_v = 0), eigenvalues, stability, x_p
-  double tangent_fr{0.0};     ///< dF_r/ds (scaled)
+  double tangent_fr{0.0};     ///< dλ/ds of the continued input (dF_r/ds for F_r), scaled
   int corrector_iterations{0};
+  double value{0.0};  ///< the continued input at the point (F_r [N m] for F_r)
 };
 
 struct Fold {
   double s{0.0};
   Equilibrium equilibrium{};  ///< the turn at the fold
-  double tangent_fr{0.0};     ///< |dF_r/ds| left at the located point (≈ 0)
+  double tangent_fr{0.0};     ///< |dλ/ds| left at the located point (≈ 0)
+  double value{0.0};          ///< the continued input at the fold (F_r [N m] for F_r)
   int iterations{0};          ///< regula-falsi iterations
   bool located{false};        ///< |tangent_fr| ≤ fold_tolerance reached
   /// Stability (3×3 for kFixedThrust, sway–yaw block for kFixedSpeed) of the accepted branch
@@ -90,8 +116,11 @@ struct BranchResult {
   BranchStatus status{BranchStatus::kStartFailed};
   std::vector<BranchPoint> points{};  ///< ordered by s (negative s: the r < 0 side, typically)
   std::vector<Fold> folds{};          ///< ordered by s
-  /// Hysteresis loop width |F_r,fold1 − F_r,fold2| [N m] when there are exactly two folds.
+  /// Hysteresis loop width |λ_fold1 − λ_fold2| (F_r: [N m]) when there are exactly two folds.
   std::optional<double> loop_width{};
+  std::string input{"F_r"};  ///< the continued input
+  /// The general continuation z = (u, v, r, λ) ran (not the Vessel's F_r modes).
+  bool general{false};
   int steps{0};           ///< accepted steps, both directions
   int rejected_steps{0};  ///< rejected (halved) steps
   int corrector_iterations{0};
@@ -102,8 +131,13 @@ struct BranchResult {
 };
 
 /// Continues the steady-turn branch from straight motion (r = 0) in both directions of r.
-/// Throws InvalidInput for invalid options or a non-zero current.
+/// Throws InvalidInput for invalid options, an unknown input name or a non-zero current.
 BranchResult continue_branch(const Vessel& vessel, const Current& current,
+                             const BranchOptions& options = {});
+
+/// The same on any model: a Vessel with input "F_r" runs the function above; every other case
+/// the general continuation in options.input (header comment).
+BranchResult continue_branch(const Model& model, const Current& current,
                              const BranchOptions& options = {});
 
 }  // namespace shipstab::analysis

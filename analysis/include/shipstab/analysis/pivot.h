@@ -40,6 +40,13 @@ struct PivotFamilyResult {
 PivotFamilyResult pivot_along_turns(const Vessel& vessel, const Current& current, double u,
                                     double r_max, int n);
 
+/// The same on any model: a Vessel runs the function above; another model takes its turns from
+/// steady_turn(model, …) (trim of model.turn_trim_request) and, for x_p_linear, the r → 0 limit
+/// −dv/dr of the turn family (central differences of turns at r = ±ε, ±2ε, ε = 1e-5 U/L,
+/// Richardson-extrapolated; eq. 27 is this limit for the idealized ship).
+PivotFamilyResult pivot_along_turns(const Model& model, const Current& current, double u,
+                                    double r_max, int n);
+
 struct PivotSample {
   double t{0.0};                 ///< [s]
   double r{0.0};                 ///< yaw rate [rad/s]

@@ -7,6 +7,13 @@
 // (b) steady_states: given the force F, every equilibrium nu found by damped Newton from a
 //     deterministic set of starting points (straight motion and turns of (a)), deduplicated.
 //
+// Any model (Model): the same on `const Model&` with named inputs. For the matrix Vessel the
+// Model overloads dispatch to the Vessel functions above (bit for bit today's numbers); for other
+// models (a) is trim(model.turn_trim_request(u, r)) (trim.h) and (b) starts Newton from the
+// straight-motion equilibrium under the inputs (the surge speed of τ_u(u, 0, 0) = 0) and from the
+// turn trims at that speed. Where the force has a kink at the point (Model::has_kink) both
+// one-sided Jacobians are linearized and the point is stable only when both sides are.
+//
 // Steady turns exist only without current: in a turn the body-fixed current nu_c(ψ) rotates, so
 // nu cannot be constant. Every function here throws InvalidInput for a non-zero current.
 // SI units and radians; nu body-fixed (types.h).
@@ -19,6 +26,7 @@
 
 #include "shipstab/analysis/linearize.h"
 #include "shipstab/analysis/stability.h"
+#include "shipstab/model/model.h"
 
 namespace shipstab::analysis {
 
@@ -49,10 +57,27 @@ struct Equilibrium {
   Stability stability_sway_yaw{Stability::kUndetermined};
   std::optional<double> pivot_point{};  ///< x_p = −v/r, eq. (26) [m]; nullopt for r = 0
   double residual{0.0};                 ///< relative_residual(nu, force) [-]
+  /// Every input at the equilibrium (the Vessel: F_u, F_v, F_r = force); `force` above is its
+  /// external-force part.
+  InputVec input{};
+  /// True where the force has a kink at the point (Model::has_kink): `eigenvalues` are side +1,
+  /// `eigenvalues_other_side` side −1; max_real and max_real_sway_yaw are the larger of both
+  /// sides, and the stabilities are kStable only when both sides are stable.
+  bool kink{false};
+  std::vector<std::complex<double>> eigenvalues_other_side{};
 };
 
 /// Fills eigenvalues, stability, pivot point and residual of an equilibrium (nu, force).
 Equilibrium make_equilibrium(const Vessel& vessel, const Vec3& nu, const Vec3& force);
+
+/// Scaled residual of any model without current: max_i |ν̇_i| / a_i with the characteristic
+/// accelerations a = (U²/L, U²/L, U²/L²), U = max(|u|, 1 m/s) — the measure of trim.h [-].
+double scaled_residual(const Model& model, const Vec3& nu, const InputVec& input);
+
+/// make_equilibrium of any model at (ν, input) without current: eigenvalues of
+/// model.velocity_jacobian (both sides at a kink), residual = scaled_residual. For a Vessel it
+/// is make_equilibrium(vessel, nu, external force) (relative_residual).
+Equilibrium make_equilibrium(const Model& model, const Vec3& nu, const InputVec& input);
 
 struct SteadyTurnOptions {
   /// Bracket expansions (doubling) allowed when searching the sign change of F_v(v), >= 1.
@@ -77,6 +102,13 @@ struct SteadyTurnResult {
 /// finite value): v with F_v(u, v, r) = 0, then F_u, F_r. Throws InvalidInput for non-finite
 /// u, r, invalid options or a non-zero current.
 SteadyTurnResult steady_turn(const Vessel& vessel, const Current& current, double u, double r,
+                             const SteadyTurnOptions& options = {});
+
+/// (a) on any model: a Vessel dispatches to the function above; another model solves
+/// trim(model.turn_trim_request(u, r)) (v and the model's turn inputs free). iterations are the
+/// trim's Newton iterations; residual its scaled residual. kNotConverged (with the trim's
+/// report) where the trim does not converge or a free input leaves its range.
+SteadyTurnResult steady_turn(const Model& model, const Current& current, double u, double r,
                              const SteadyTurnOptions& options = {});
 
 struct SteadyStatesOptions {
@@ -111,6 +143,22 @@ struct SteadyStatesResult {
 /// Throws InvalidInput for a non-finite force, invalid options or a non-zero current.
 SteadyStatesResult steady_states(const Vessel& vessel, const Current& current, const Vec3& force,
                                  const SteadyStatesOptions& options = {});
+
+/// (b) on any model under fixed inputs (every input, e.g. delta and n, plus F_u, F_v, F_r): a
+/// Vessel dispatches to the function above with its external force; another model uses the
+/// starts of the header comment and the scaled residual (tolerance on scaled_residual).
+/// Throws InvalidInput for a wrong input count, non-finite inputs, bad options or a current.
+SteadyStatesResult steady_states(const Model& model, const Current& current, const InputVec& input,
+                                 const SteadyStatesOptions& options = {});
+
+/// Damped Newton on ν̇(ν) = 0 of any model at fixed inputs from ν0 (Jacobian
+/// model.velocity_jacobian, side +1); converged when scaled_residual ≤ tolerance.
+EquilibriumStatus solve_equilibrium(const Model& model, const InputVec& input, Vec3& nu,
+                                    double tolerance, int max_iterations, int* iterations);
+
+/// The straight-motion surge speed of any model under fixed inputs: τ_u(u, 0, 0) = 0 (TOMS 748
+/// after bracketing from u = 1 m/s) [m/s]; nullopt if none was found.
+std::optional<double> straight_speed(const Model& model, const InputVec& input);
 
 /// Damped Newton on nu_dot(nu) = 0 at fixed force from nu0 (the Jacobian is velocity_jacobian).
 /// Returns the status, iterations in *iterations and the final nu in *nu.
