@@ -70,5 +70,6 @@ void register_branch(CLI::App& app);
 void register_pivot(CLI::App& app);
 void register_tune(CLI::App& app);
 void register_report(CLI::App& app);
+void register_trim(CLI::App& app);
 
 }  // namespace shipstab::cli

@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   cli::register_pivot(app);
   cli::register_tune(app);
   cli::register_report(app);
+  cli::register_trim(app);
   try {
     // An unknown verb is named (CLI11 alone would only say that a subcommand is required).
     if (argc > 1 && argv[1][0] != '-') {

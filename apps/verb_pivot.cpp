@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "cli_common.h"
+#include "model_options.h"
 #include "shipstab/analysis/pivot.h"
 
 namespace shipstab::cli {
@@ -24,9 +25,9 @@ void run(const PivotArgs& a) {
   check_positive(a.r_max, "--r-max");
   check_count(a.n, "--n", 1, 1'000'000);
   check_output_path(a.output.out);
-  const Vessel vessel(resolve_spec(a.vessel));
+  const std::unique_ptr<Model> model = resolve_model(a.vessel);
   const auto family =
-      analysis::pivot_along_turns(vessel, Current{}, *a.u, a.r_max, static_cast<int>(a.n));
+      analysis::pivot_along_turns(*model, Current{}, *a.u, a.r_max, static_cast<int>(a.n));
   if (!family.usable()) throw NumericalFailure("pivot: " + family.message);
   std::string out = "r,v,x_p,x_pr,x_p_linear\n";
   for (const auto& p : family.points)

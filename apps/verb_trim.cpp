@@ -1,0 +1,175 @@
+// `shipstab trim`: the generalized equilibrium τ = 0 of any model (analysis/trim.h).
+//   --u U [--r R] [--v V]      held components of ν (r = 0 without --r)
+//   --free NAME,NAME           the inputs the solver adjusts (default: the model's straight or
+//                              turn request, e.g. F_u,F_r for the matrix ship)
+//   --input NAME=VALUE         values of the held inputs (starting guesses of the free ones)
+// Prints status, iterations, residual, ν, every input (delta also in degrees) and the
+// eigenvalues of the linearization at the trim (both one-sided sets at a kink).
+#include <fmt/format.h>
+
+#include <complex>
+#include <memory>
+#include <numbers>
+#include <optional>
+#include <vector>
+
+#include "cli_common.h"
+#include "model_options.h"
+#include "shipstab/analysis/stability.h"
+#include "shipstab/analysis/trim.h"
+
+namespace shipstab::cli {
+namespace {
+
+struct TrimArgs {
+  VesselOptions vessel{};
+  OutputOptions output{};
+  std::optional<double> u{}, v{}, r{};
+  std::string free{};
+  std::vector<std::string> inputs{};
+};
+
+std::vector<std::string> split_names(const std::string& text, std::string_view flag) {
+  std::vector<std::string> names;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    std::string name = text.substr(start, comma == std::string::npos ? comma : comma - start);
+    if (name.empty())
+      throw UsageError(fmt::format("{} '{}': expected NAME,NAME (input names)", flag, text));
+    names.push_back(std::move(name));
+    if (comma == std::string::npos) return names;
+    start = comma + 1;
+  }
+}
+
+TrimRequest make_request(const Model& model, const TrimArgs& a) {
+  TrimRequest request =
+      a.r ? model.turn_trim_request(*a.u, *a.r) : model.straight_trim_request(*a.u);
+  if (a.v) request.v = *a.v;
+  if (!a.free.empty()) request.free_inputs = split_names(a.free, "--free");
+  apply_inputs(model, a.inputs, "--input", request.input);
+  return request;
+}
+
+struct Spectrum {
+  std::vector<std::complex<double>> plus, minus;  // minus: empty unless kink
+  analysis::Stability stability{analysis::Stability::kUndetermined};
+  double max_real{0.0};
+};
+
+Spectrum spectrum(const analysis::ModelLinearization& lin) {
+  Spectrum s;
+  auto one = [](const Mat3& a, std::vector<std::complex<double>>& out) {
+    out = analysis::sorted_eigenvalues(a);
+    double scale = 0.0;
+    for (const auto& l : out) scale = std::max(scale, std::abs(l));
+    return std::pair{out.front().real(), analysis::classify(out.front().real(), scale)};
+  };
+  const auto [re_plus, st_plus] = one(lin.A, s.plus);
+  s.max_real = re_plus;
+  s.stability = st_plus;
+  if (lin.kink) {
+    const auto [re_minus, st_minus] = one(lin.A_other_side, s.minus);
+    s.max_real = std::max(re_plus, re_minus);
+    if (st_plus == analysis::Stability::kUnstable || st_minus == analysis::Stability::kUnstable)
+      s.stability = analysis::Stability::kUnstable;
+    else if (st_plus != analysis::Stability::kStable || st_minus != analysis::Stability::kStable)
+      s.stability = analysis::Stability::kUndetermined;
+  }
+  return s;
+}
+
+std::string eigen_list(const std::vector<std::complex<double>>& values, bool json) {
+  std::string out;
+  for (const auto& l : values) {
+    if (!out.empty()) out += ", ";
+    out +=
+        json ? fmt::format("{{\"re\": {}, \"im\": {}}}", json_num(l.real()), json_num(l.imag()))
+             : (l.imag() == 0.0 ? num(l.real()) : fmt::format("{}{:+}i", num(l.real()), l.imag()));
+  }
+  return json ? "[" + out + "]" : out;
+}
+
+constexpr double kDeg = 180.0 / std::numbers::pi;
+
+std::string text_report(const Model& model, const analysis::TrimResult& t, const Spectrum& s) {
+  std::string out =
+      fmt::format("# {}\nstatus = {}\niterations = {}\nresidual = {}\n", t.brief_report(),
+                  to_string(t.status), t.iterations, num(t.residual));
+  out += fmt::format("u = {} m/s\nv = {} m/s\nr = {} rad/s\n", num(t.nu(0)), num(t.nu(1)),
+                     num(t.nu(2)));
+  const auto info = model.inputs();
+  for (int i = 0; i < model.input_count(); ++i) {
+    const auto& in = info[static_cast<std::size_t>(i)];
+    out += fmt::format("{} = {} {}", in.name, num(t.input(i)), in.unit);
+    if (in.name == "delta") out += fmt::format(" ({} deg)", num(t.input(i) * kDeg));
+    out += "\n";
+  }
+  out += fmt::format("eigenvalues = {} 1/s\n", eigen_list(s.plus, false));
+  if (!s.minus.empty())
+    out +=
+        fmt::format("kink = true\neigenvalues_other_side = {} 1/s\n", eigen_list(s.minus, false));
+  out +=
+      fmt::format("max_real = {} 1/s\nstability = {}\n", num(s.max_real), to_string(s.stability));
+  return out;
+}
+
+std::string json_report(const Model& model, const analysis::TrimResult& t, const Spectrum& s) {
+  std::string unknowns, inputs;
+  for (const auto& u : t.unknowns) unknowns += (unknowns.empty() ? "" : ", ") + json_str(u);
+  const auto info = model.inputs();
+  for (int i = 0; i < model.input_count(); ++i) {
+    const auto& in = info[static_cast<std::size_t>(i)];
+    inputs += fmt::format("{}{}: {}", inputs.empty() ? "" : ", ", json_str(in.name),
+                          json_num(t.input(i)));
+    if (in.name == "delta")
+      inputs += fmt::format(", \"delta_deg\": {}", json_num(t.input(i) * kDeg));
+  }
+  return fmt::format(
+      "{{\"status\": {}, \"iterations\": {}, \"residual\": {}, \"unknowns\": [{}], \"u\": {}, "
+      "\"v\": {}, \"r\": {}, \"inputs\": {{{}}}, \"eigenvalues\": {}, \"kink\": {}, "
+      "\"eigenvalues_other_side\": {}, \"max_real\": {}, \"stability\": {}}}\n",
+      json_str(to_string(t.status)), t.iterations, json_num(t.residual), unknowns,
+      json_num(t.nu(0)), json_num(t.nu(1)), json_num(t.nu(2)), inputs, eigen_list(s.plus, true),
+      s.minus.empty() ? "false" : "true", s.minus.empty() ? "null" : eigen_list(s.minus, true),
+      json_num(s.max_real), json_str(to_string(s.stability)));
+}
+
+void run(const TrimArgs& a) {
+  if (!a.u) throw UsageError("--u is required");
+  check_output_path(a.output.out);
+  std::unique_ptr<Model> model = resolve_model(a.vessel);
+  if (model->speed_scaled()) model = model->with_speed(*a.u);
+  const TrimRequest request = make_request(*model, a);
+  const analysis::TrimResult t = analysis::trim(*model, request);
+  if (!t.usable()) throw NumericalFailure("trim: " + t.brief_report());
+  const Spectrum s = spectrum(analysis::linearize_model(*model, Current{}, 0.0, t.nu, t.input));
+  write_output(a.output, a.output.json ? json_report(*model, t, s) : text_report(*model, t, s));
+}
+
+}  // namespace
+
+void register_trim(CLI::App& app) {
+  auto args = std::make_shared<TrimArgs>();
+  auto* verb = app.add_subcommand(
+      "trim",
+      "Trim (generalized equilibrium, no current): hold u (and r, v), free some inputs, solve "
+      "tau = 0 by damped Newton; prints status, iterations, residual, nu, every input and the "
+      "eigenvalues of the linearization at the trim (both sides at a kink). Exit 1 if it does "
+      "not converge or a free input leaves its range");
+  add_vessel_options(*verb, args->vessel);
+  add_output_options(*verb, args->output);
+  verb->add_option("--u", args->u, "Held surge speed u [m/s] (required)");
+  verb->add_option("--r", args->r, "Held yaw rate r [rad/s] (default 0: straight motion)");
+  verb->add_option("--v", args->v, "Held sway speed v [m/s] (default: free)");
+  verb->add_option("--free", args->free,
+                   "Free inputs NAME,NAME (default: the model's straight/turn request, e.g. "
+                   "F_u,F_r or delta,n)");
+  add_input_option(*verb, args->inputs,
+                   "NAME=VALUE: a held input (SI units, radians; NAME_deg=VALUE in degrees), or "
+                   "the starting guess of a free one; repeatable");
+  verb->callback([args] { run(*args); });
+}
+
+}  // namespace shipstab::cli
