@@ -1,0 +1,120 @@
+// CLI tests of `shipstab trim` and of the model inputs of `turn --input`, `branch --input`:
+// exit codes, one-line messages naming the flag, no output file on failure, and printed numbers
+// equal to the API's.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "cli_runner.h"
+#include "shipstab/analysis/branch.h"
+#include "shipstab/analysis/steady_turn.h"
+#include "shipstab/analysis/trim.h"
+
+namespace shipstab {
+namespace {
+
+class TrimCli : public test::CliTest {
+ protected:
+  TrimCli() : CliTest("") {}
+  void expect_one_line_failure(const std::string& args, int code, const std::string& needle) {
+    const auto r = run(args);
+    EXPECT_EQ(r.code, code) << args << "\nstderr: " << r.err;
+    EXPECT_EQ(lines(r.err), 1) << args << "\nstderr: " << r.err;
+    EXPECT_NE(r.err.find(needle), std::string::npos) << args << "\nstderr: " << r.err;
+    EXPECT_TRUE(r.out.empty()) << args;
+  }
+};
+
+// The turn trim of the matrix ship is the steady turn (a): v, F_u, F_r, and the eigenvalues of
+// the linearization there.
+TEST_F(TrimCli, TurnTrimJsonEqualsTheSteadyTurn) {
+  const auto r = run("trim --u 6 --r 0.02 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto t = analysis::steady_turn(Vessel(), Current{}, 6.0, 0.02);
+  EXPECT_EQ(j["status"], "converged");
+  EXPECT_LE(j["residual"].get<double>(), 1e-11);
+  EXPECT_NEAR(j["v"].get<double>(), t.equilibrium.nu(1), 1e-9);
+  EXPECT_NEAR(j["inputs"]["F_u"].get<double>(), t.equilibrium.force(0), 1e-3);
+  EXPECT_NEAR(j["inputs"]["F_r"].get<double>(), t.equilibrium.force(2), 1e-3);
+  EXPECT_EQ(j["inputs"]["F_v"].get<double>(), 0.0);
+  ASSERT_EQ(j["eigenvalues"].size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i)
+    EXPECT_NEAR(j["eigenvalues"][i]["re"].get<double>(), t.equilibrium.eigenvalues[i].real(), 1e-9);
+  EXPECT_EQ(j["stability"], "stable");
+  EXPECT_EQ(j["kink"], false);
+  EXPECT_TRUE(j["eigenvalues_other_side"].is_null());
+}
+
+// Straight motion at 6 m/s (above the critical speed 4.558 m/s): F_u = d11 u + d11q u², unstable.
+TEST_F(TrimCli, StraightTrimTextAndOutFile) {
+  const auto r = run("trim --u 6 --out trim.txt");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string text = test::slurp(dir_ / "trim.txt");
+  EXPECT_NE(text.find("status = converged"), std::string::npos) << text;
+  EXPECT_NE(text.find("F_u = 900000 N"), std::string::npos) << text;
+  EXPECT_NE(text.find("stability = unstable"), std::string::npos) << text;
+  // All three forces free at held (u, v, r): the steady force.
+  const auto f = run("trim --u 5 --v 0.1 --r 0.01 --free F_u,F_v,F_r --json");
+  ASSERT_EQ(f.code, 0) << f.err;
+  const auto j = nlohmann::json::parse(f.out);
+  const Vec3 expected = analysis::steady_force(Vessel(), Vec3(5.0, 0.1, 0.01));
+  EXPECT_NEAR(j["inputs"]["F_v"].get<double>(), expected(1), 1e-6 * std::abs(expected(1)));
+}
+
+TEST_F(TrimCli, BadInputIsOneLineNamingTheFlagAndWritesNoFile) {
+  expect_one_line_failure("trim --r 0.1", 2, "--u");
+  expect_one_line_failure("trim --u 6 --free ,F_u", 2, "--free");
+  expect_one_line_failure("trim --u 6 --free F_u,delta --out t.txt", 1, "trim --free");
+  expect_one_line_failure("trim --u 6 --free F_u --out t.txt", 1, "2 unknowns");
+  expect_one_line_failure("trim --u 6 --input delta=0.1 --out t.txt", 1, "--input");
+  expect_one_line_failure("trim --u 6 --input F_r --out t.txt", 2, "--input");
+  expect_one_line_failure("trim --u 6 --input F_r=abc --out t.txt", 2, "--input");
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "t.txt"));
+}
+
+// turn --input gives every equilibrium under fixed inputs, as --force does.
+TEST_F(TrimCli, TurnInputEqualsTurnForce) {
+  const auto a = run("turn --input F_u=900000 --input F_r=1e5 --json");
+  const auto b = run("turn --force 900000,0,1e5 --json");
+  ASSERT_EQ(a.code, 0) << a.err;
+  ASSERT_EQ(b.code, 0) << b.err;
+  const auto ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
+  EXPECT_EQ(ja["equilibria"], jb["equilibria"]);
+  EXPECT_EQ(ja["equilibria"].size(), 3u);  // above the critical speed: three turns
+  expect_one_line_failure("turn --input delta=0.1", 1, "--input");
+  expect_one_line_failure("turn --input F_r", 2, "--input");
+  expect_one_line_failure("turn --u 6 --r 0.01 --input F_r=1", 2, "--input");
+}
+
+// branch --input F_r is today's branch; --from/--to bound it; an unknown input is refused.
+TEST_F(TrimCli, BranchInputFrIsTodaysBranchAndBadInputsAreRefused) {
+  const auto a = run("branch --u 6 --json");
+  const auto b = run("branch --u 6 --input F_r --json");
+  ASSERT_EQ(a.code, 0) << a.err;
+  ASSERT_EQ(b.code, 0) << b.err;
+  EXPECT_EQ(a.out, b.out);
+  const auto j = nlohmann::json::parse(a.out);
+  EXPECT_NEAR(j["loop_width"].get<double>(), 1.0456e6, 100.0);
+  const auto bounded = run("branch --u 6 --input F_r --from -3e5 --to 3e5 --json");
+  ASSERT_EQ(bounded.code, 0) << bounded.err;
+  EXPECT_TRUE(nlohmann::json::parse(bounded.out)["folds"].empty());
+  expect_one_line_failure("branch --u 6 --input delta", 1, "--input");
+  expect_one_line_failure("branch --u 6 --input F_v --input F_r", 2, "--input");
+  expect_one_line_failure("branch --u 6 --input F_r --from 1 --to -1", 2, "--from");
+  expect_one_line_failure("branch --u 6 --input F_r=1", 2, "--input");
+}
+
+TEST_F(TrimCli, PivotOnTheModelIsUnchanged) {
+  const auto r = run("pivot --u 6 --r-max 0.02 --n 1");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto t = analysis::steady_turn(Vessel(), Current{}, 6.0, 0.02);
+  EXPECT_NE(r.out.find("x_p_linear"), std::string::npos);
+  EXPECT_NE(r.out.find("63"), std::string::npos) << r.out;
+  EXPECT_LT(std::abs(-t.equilibrium.nu(1) / 0.02 - 43.8), 0.05);
+}
+
+}  // namespace
+}  // namespace shipstab
