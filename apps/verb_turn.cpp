@@ -163,7 +163,7 @@ void register_turn(CLI::App& app) {
   auto* verb = app.add_subcommand(
       "turn",
       "Steady turns without current: --u/--r gives the turn (v, F_u, F_r, eigenvalues, pivot "
-      "point); --force gives every equilibrium under that force");
+      "point); --force and/or --input NAME=VALUE give every equilibrium under those fixed inputs");
   add_vessel_options(*verb, args->vessel);
   add_output_options(*verb, args->output);
   auto* u = verb->add_option("--u", args->u, "Surge speed u [m/s] (with --r)");
