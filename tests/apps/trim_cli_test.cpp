@@ -107,6 +107,34 @@ TEST_F(TrimCli, BranchInputFrIsTodaysBranchAndBadInputsAreRefused) {
   expect_one_line_failure("branch --u 6 --input F_r=1", 2, "--input");
 }
 
+// The general continuation on the matrix ship: F_v continued, F_u held at the straight trim of
+// u = 6 m/s (900 kN), F_r = 0; the CSV gains the column F_v; the numbers are the API's.
+TEST_F(TrimCli, BranchInAnotherInputIsTheGeneralContinuation) {
+  const auto r = run("branch --u 6 --input F_v --from -2e5 --to 2e5 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["input"], "F_v");
+  analysis::BranchOptions o;
+  o.input = "F_v";
+  o.u = 6.0;
+  o.from = -2e5;
+  o.to = 2e5;
+  const auto b = analysis::continue_branch(Vessel(), Current{}, o);
+  ASSERT_TRUE(b.usable()) << b.brief_report();
+  ASSERT_EQ(b.folds.size(), 2u);
+  ASSERT_EQ(j["folds"].size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(j["folds"][i]["F_v"].get<double>(), b.folds[i].value);
+    EXPECT_EQ(j["folds"][i]["F_u"].get<double>(), 900000.0);
+  }
+  EXPECT_NEAR(b.folds[0].value, -b.folds[1].value, 1e-6);
+  EXPECT_EQ(j["loop_width"].get<double>(), *b.loop_width);
+  const auto c = run("branch --u 6 --input F_v --from -2e5 --to 2e5 --out b.csv");
+  ASSERT_EQ(c.code, 0) << c.err;
+  const std::string csv = test::slurp(dir_ / "b.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "s,u,v,r,F_u,F_r,max_real,stability,F_v");
+}
+
 TEST_F(TrimCli, PivotOnTheModelIsUnchanged) {
   const auto r = run("pivot --u 6 --r-max 0.02 --n 1");
   ASSERT_EQ(r.code, 0) << r.err;
