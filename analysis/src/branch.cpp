@@ -54,6 +54,7 @@ bool BranchOptions::is_valid(std::string* why) const {
   if (!(fold_tolerance > 0.0))
     return fail(fmt::format("fold_tolerance must be > 0, got {}", fold_tolerance));
   if (held && !held->allFinite()) return fail("held inputs must be finite");
+  if (why) why->clear();
   return true;
 }
 

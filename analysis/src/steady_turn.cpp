@@ -92,12 +92,18 @@ Equilibrium make_equilibrium(const Vessel& vessel, const Vec3& nu, const Vec3& f
   return e;
 }
 
+// The first violated condition, naming the option (the style of TrimOptions::is_valid).
 bool SteadyTurnOptions::is_valid(std::string* why) const {
-  std::string w;
-  if (max_bracket_expansions < 1) w = "max_bracket_expansions must be >= 1";
-  if (max_iterations < 1) w = "max_iterations must be >= 1";
-  if (why) *why = w;
-  return w.empty();
+  auto fail = [&](std::string text) {
+    if (why) *why = std::move(text);
+    return false;
+  };
+  if (max_bracket_expansions < 1)
+    return fail(fmt::format("max_bracket_expansions must be >= 1, got {}", max_bracket_expansions));
+  if (max_iterations < 1)
+    return fail(fmt::format("max_iterations must be >= 1, got {}", max_iterations));
+  if (why) why->clear();
+  return true;
 }
 
 std::string SteadyTurnResult::brief_report() const {
@@ -249,14 +255,22 @@ std::optional<double> straight_speed(const Vessel& vessel, double thrust) {
 }
 
 bool SteadyStatesOptions::is_valid(std::string* why) const {
-  std::string w;
-  if (!(r_max > 0.0) || !std::isfinite(r_max)) w = "r_max must be > 0";
-  if (n_turn_starts < 0 || n_turn_starts > 1000) w = "n_turn_starts must be in [0, 1000]";
-  if (!(tolerance > 0.0 && tolerance <= 1e-6)) w = "tolerance must be in (0, 1e-6]";
-  if (max_iterations < 1) w = "max_iterations must be >= 1";
-  if (!(dedup_tolerance > 0.0)) w = "dedup_tolerance must be > 0";
-  if (why) *why = w;
-  return w.empty();
+  auto fail = [&](std::string text) {
+    if (why) *why = std::move(text);
+    return false;
+  };
+  if (!(r_max > 0.0) || !std::isfinite(r_max))
+    return fail(fmt::format("r_max must be > 0, got {}", r_max));
+  if (n_turn_starts < 0 || n_turn_starts > 1000)
+    return fail(fmt::format("n_turn_starts must be in [0, 1000], got {}", n_turn_starts));
+  if (!(tolerance > 0.0 && tolerance <= 1e-6))
+    return fail(fmt::format("tolerance must be in (0, 1e-6], got {}", tolerance));
+  if (max_iterations < 1)
+    return fail(fmt::format("max_iterations must be >= 1, got {}", max_iterations));
+  if (!(dedup_tolerance > 0.0))
+    return fail(fmt::format("dedup_tolerance must be > 0, got {}", dedup_tolerance));
+  if (why) why->clear();
+  return true;
 }
 
 std::string SteadyStatesResult::brief_report() const {

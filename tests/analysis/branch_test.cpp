@@ -257,5 +257,32 @@ TEST(BranchModel, SternRudderHasTwoFoldsAboveTheCriticalSpeedAndNoneBelow) {
   EXPECT_THROW((void)continue_branch(Vessel(), Current{}, o), InvalidInput);  // no rudder
 }
 
+// One is_valid style: the first violated condition, naming the option and its value.
+TEST(Branch, IsValidNamesTheFirstBadOption) {
+  BranchOptions o;
+  o.r_max = -1.0;
+  o.max_steps = 0;
+  std::string why;
+  EXPECT_FALSE(o.is_valid(&why));
+  EXPECT_EQ(why, "r_max must be > 0, got -1");
+  o = BranchOptions{};
+  o.from = 1.0;
+  o.to = -1.0;
+  EXPECT_FALSE(o.is_valid(&why));
+  EXPECT_NE(why.find("from must be less than to"), std::string::npos) << why;
+  EXPECT_TRUE(BranchOptions{}.is_valid(&why));
+  EXPECT_TRUE(why.empty());
+  SteadyStatesOptions s;
+  s.tolerance = 1.0;
+  s.max_iterations = 0;
+  EXPECT_FALSE(s.is_valid(&why));
+  EXPECT_NE(why.find("tolerance"), std::string::npos) << why;
+  SteadyTurnOptions t;
+  t.max_bracket_expansions = 0;
+  t.max_iterations = 0;
+  EXPECT_FALSE(t.is_valid(&why));
+  EXPECT_NE(why.find("max_bracket_expansions"), std::string::npos) << why;
+}
+
 }  // namespace
 }  // namespace shipstab::analysis
