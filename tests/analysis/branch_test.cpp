@@ -216,6 +216,15 @@ TEST(BranchModel, DeltaBranchOfAMomentRudderIsTheFixedThrustBranchInFr) {
     EXPECT_EQ(b.folds[i].after, x.folds[i].after);
   }
   EXPECT_NEAR(ship.n_delta() * *b.loop_width, *x.loop_width, 1e-7 * *x.loop_width);
+  // The general continuation in F_r itself (δ held at 0, its own input scale) gives the same.
+  o.input = "F_r";
+  const auto fr = continue_branch(ship, Current{}, o);
+  ASSERT_TRUE(fr.usable()) << fr.brief_report();
+  EXPECT_TRUE(fr.general);
+  ASSERT_EQ(fr.folds.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i)
+    EXPECT_NEAR(fr.folds[i].value, x.folds[i].value, 1e-7 * std::abs(x.folds[i].value));
+  o.input = "delta";
   for (const auto& p : b.points) {
     EXPECT_LE(p.equilibrium.residual, 1e-10);  // τ = 0 along the branch
     EXPECT_EQ(p.equilibrium.input(0), p.value);
