@@ -421,7 +421,6 @@ SteadyTurnResult steady_turn(const Model& model, const Current& current, double 
   const TrimResult t = trim(model, model.turn_trim_request(u, r));
   SteadyTurnResult result;
   result.iterations = t.iterations;
-  result.evaluations = t.iterations + 1;
   result.equilibrium = make_equilibrium(model, t.nu, t.input);
   result.residual = t.residual;
   result.status = t.usable() ? EquilibriumStatus::kConverged : EquilibriumStatus::kNotConverged;
