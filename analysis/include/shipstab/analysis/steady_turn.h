@@ -106,8 +106,9 @@ SteadyTurnResult steady_turn(const Vessel& vessel, const Current& current, doubl
 
 /// (a) on any model: a Vessel dispatches to the function above; another model solves
 /// trim(model.turn_trim_request(u, r)) (v and the model's turn inputs free). iterations are the
-/// trim's Newton iterations (evaluations 0: no bracketing); residual its scaled residual. kNotConverged (with the trim's
-/// report) where the trim does not converge or a free input leaves its range.
+/// trim's Newton iterations (evaluations 0: no bracketing); residual its scaled residual.
+/// kNotConverged (with the trim's report) where the trim does not converge or a free input leaves
+/// its range.
 SteadyTurnResult steady_turn(const Model& model, const Current& current, double u, double r,
                              const SteadyTurnOptions& options = {});
 
