@@ -149,5 +149,6 @@ void register_tune(CLI::App& app);
 void register_report(CLI::App& app);
 void register_nomoto(CLI::App& app);
 void register_vessels(CLI::App& app);
+void register_trim(CLI::App& app);
 
 }  // namespace shipstab::cli

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "cli_common.h"
+#include "model_options.h"
 #include "shipstab/analysis/pivot.h"
 
 namespace shipstab::cli {
@@ -33,8 +34,8 @@ PivotRequest validate(const PivotArgs& a) {
 
 void run(const PivotArgs& a) {
   const PivotRequest q = validate(a);
-  const Vessel vessel(resolve_spec(a.vessel));
-  const auto family = analysis::pivot_along_turns(vessel, Current{}, q.u, q.r_max, q.n);
+  const std::unique_ptr<Model> model = resolve_model(a.vessel);
+  const auto family = analysis::pivot_along_turns(*model, Current{}, q.u, q.r_max, q.n);
   if (!family.usable()) throw NumericalFailure("pivot: " + family.message);
   std::string out = "r,v,x_p,x_pr,x_p_linear\n";
   for (const auto& p : family.points) {
