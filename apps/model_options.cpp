@@ -10,9 +10,15 @@
 namespace shipstab::cli {
 
 std::unique_ptr<Model> resolve_model(const VesselOptions& options) {
-  std::unique_ptr<Model> model = options.file.empty()
-                                     ? std::make_unique<Vessel>(samples::idealized_ship())
-                                     : load_model(options.file);
+  // The matrix vessel (the built-in ship, form = "idealized" | "general") goes through
+  // resolve_spec and its absurd-size checks of every key.
+  if (options.file.empty()) return std::make_unique<Vessel>(resolve_spec(options));
+  std::unique_ptr<Model> model = load_model(options.file);
+  if (dynamic_cast<const Vessel*>(model.get()))
+    return std::make_unique<Vessel>(resolve_spec(options));
+  if (options.overrides.size() > static_cast<std::size_t>(caps::kOverrides))
+    throw UsageError(fmt::format("--set: given {} times, at most {}", options.overrides.size(),
+                                 caps::kOverrides));
   for (const auto& assignment : options.overrides) model = apply_model_override(*model, assignment);
   return model;
 }

@@ -6,6 +6,7 @@
 
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "cli_common.h"
 #include "model_options.h"
@@ -26,15 +27,17 @@ nlohmann::ordered_json number(double x) {
 }
 
 void run(const NomotoArgs& a) {
-  check_output_path(a.output.out);
+  const std::optional<double> u_flag =
+      a.u.empty() ? std::nullopt
+                  : std::optional<double>(parse_quantity(a.u, "--u", bounds::kPositiveSpeed));
+  a.output.target().check(input_files(a.vessel));
   const std::unique_ptr<Model> model = resolve_model(a.vessel);
   if (!model->find_input("delta"))
     throw InvalidInput(fmt::format("nomoto: the {} model '{}' has no rudder (inputs: {})",
                                    model->form(), model->name(), model->input_names()));
   double u = 0.0;
-  if (!a.u.empty()) {
-    u = parse_number(a.u, "--u");
-    check_positive(u, "--u");
+  if (u_flag) {
+    u = *u_flag;
   } else if (model->parameters().find("design_speed")) {
     u = model->get("design_speed");
   } else {

@@ -24,7 +24,7 @@ namespace {
 struct TrimArgs {
   VesselOptions vessel{};
   OutputOptions output{};
-  std::optional<double> u{}, v{}, r{};
+  std::string u{}, v{}, r{};
   std::string free{};
   std::vector<std::string> inputs{};
 };
@@ -43,10 +43,26 @@ std::vector<std::string> split_names(const std::string& text, std::string_view f
   }
 }
 
-TrimRequest make_request(const Model& model, const TrimArgs& a) {
-  TrimRequest request =
-      a.r ? model.turn_trim_request(*a.u, *a.r) : model.straight_trim_request(*a.u);
-  if (a.v) request.v = *a.v;
+struct TrimFlags {
+  double u{0.0};
+  std::optional<double> v{}, r{};
+};
+
+// Every flag, first error first (UsageError naming it), before any work.
+TrimFlags validate(const TrimArgs& a) {
+  if (a.u.empty()) throw UsageError("--u is required");
+  TrimFlags f;
+  f.u = parse_quantity(a.u, "--u", bounds::kSpeed);
+  if (!a.r.empty()) f.r = parse_quantity(a.r, "--r", bounds::kYawRate);
+  if (!a.v.empty()) f.v = parse_quantity(a.v, "--v", bounds::kSpeed);
+  if (!a.free.empty()) (void)split_names(a.free, "--free");
+  a.output.target().check(input_files(a.vessel));
+  return f;
+}
+
+TrimRequest make_request(const Model& model, const TrimArgs& a, const TrimFlags& f) {
+  TrimRequest request = f.r ? model.turn_trim_request(f.u, *f.r) : model.straight_trim_request(f.u);
+  if (f.v) request.v = *f.v;
   if (!a.free.empty()) request.free_inputs = split_names(a.free, "--free");
   apply_inputs(model, a.inputs, "--input", request.input);
   return request;
@@ -80,15 +96,19 @@ Spectrum spectrum(const analysis::ModelLinearization& lin) {
   return s;
 }
 
-std::string eigen_list(const std::vector<std::complex<double>>& values, bool json) {
+std::string eigen_text(const std::vector<std::complex<double>>& values) {
   std::string out;
   for (const auto& l : values) {
     if (!out.empty()) out += ", ";
-    out +=
-        json ? fmt::format("{{\"re\": {}, \"im\": {}}}", json_num(l.real()), json_num(l.imag()))
-             : (l.imag() == 0.0 ? num(l.real()) : fmt::format("{}{:+}i", num(l.real()), l.imag()));
+    out += l.imag() == 0.0 ? num(l.real()) : fmt::format("{}{:+}i", num(l.real()), l.imag());
   }
-  return json ? "[" + out + "]" : out;
+  return out;
+}
+
+Json eigen_json(const std::vector<std::complex<double>>& values) {
+  Json out = Json::array();
+  for (const auto& l : values) out.push_back({{"re", l.real()}, {"im", l.imag()}});
+  return out;
 }
 
 constexpr double kDeg = 180.0 / std::numbers::pi;
@@ -106,46 +126,52 @@ std::string text_report(const Model& model, const analysis::TrimResult& t, const
     if (in.name == "delta") out += fmt::format(" ({} deg)", num(t.input(i) * kDeg));
     out += "\n";
   }
-  out += fmt::format("eigenvalues = {} 1/s\n", eigen_list(s.plus, false));
+  out += fmt::format("eigenvalues = {} 1/s\n", eigen_text(s.plus));
   if (!s.minus.empty())
-    out +=
-        fmt::format("kink = true\neigenvalues_other_side = {} 1/s\n", eigen_list(s.minus, false));
+    out += fmt::format("kink = true\neigenvalues_other_side = {} 1/s\n", eigen_text(s.minus));
   out +=
       fmt::format("max_real = {} 1/s\nstability = {}\n", num(s.max_real), to_string(s.stability));
   return out;
 }
 
-std::string json_report(const Model& model, const analysis::TrimResult& t, const Spectrum& s) {
-  std::string unknowns, inputs;
-  for (const auto& u : t.unknowns) unknowns += (unknowns.empty() ? "" : ", ") + json_str(u);
+Json json_report(const Model& model, const analysis::TrimResult& t, const Spectrum& s) {
+  Json inputs = Json::object();
   const auto info = model.inputs();
   for (int i = 0; i < model.input_count(); ++i) {
-    const auto& in = info[static_cast<std::size_t>(i)];
-    inputs += fmt::format("{}{}: {}", inputs.empty() ? "" : ", ", json_str(in.name),
-                          json_num(t.input(i)));
-    if (in.name == "delta")
-      inputs += fmt::format(", \"delta_deg\": {}", json_num(t.input(i) * kDeg));
+    const std::string name(info[static_cast<std::size_t>(i)].name);
+    inputs[name] = t.input(i);
+    if (name == "delta") inputs["delta_deg"] = t.input(i) * kDeg;
   }
-  return fmt::format(
-      "{{\"status\": {}, \"iterations\": {}, \"residual\": {}, \"unknowns\": [{}], \"u\": {}, "
-      "\"v\": {}, \"r\": {}, \"inputs\": {{{}}}, \"eigenvalues\": {}, \"kink\": {}, "
-      "\"eigenvalues_other_side\": {}, \"max_real\": {}, \"stability\": {}}}\n",
-      json_str(to_string(t.status)), t.iterations, json_num(t.residual), unknowns,
-      json_num(t.nu(0)), json_num(t.nu(1)), json_num(t.nu(2)), inputs, eigen_list(s.plus, true),
-      s.minus.empty() ? "false" : "true", s.minus.empty() ? "null" : eigen_list(s.minus, true),
-      json_num(s.max_real), json_str(to_string(s.stability)));
+  return Json{{"status", to_string(t.status)},
+              {"iterations", t.iterations},
+              {"residual", t.residual},
+              {"unknowns", t.unknowns},
+              {"u", t.nu(0)},
+              {"v", t.nu(1)},
+              {"r", t.nu(2)},
+              {"inputs", inputs},
+              {"eigenvalues", eigen_json(s.plus)},
+              {"kink", !s.minus.empty()},
+              {"eigenvalues_other_side", s.minus.empty() ? Json(nullptr) : eigen_json(s.minus)},
+              {"max_real", s.max_real},
+              {"stability", to_string(s.stability)}};
 }
 
 void run(const TrimArgs& a) {
-  if (!a.u) throw UsageError("--u is required");
-  check_output_path(a.output.out);
+  const TrimFlags f = validate(a);
   std::unique_ptr<Model> model = resolve_model(a.vessel);
-  if (model->speed_scaled()) model = model->with_speed(*a.u);
-  const TrimRequest request = make_request(*model, a);
+  if (model->speed_scaled()) model = model->with_speed(f.u);
+  const TrimRequest request = make_request(*model, a, f);
   const analysis::TrimResult t = analysis::trim(*model, request);
   if (!t.usable()) throw NumericalFailure("trim: " + t.brief_report());
   const Spectrum s = spectrum(analysis::linearize_model(*model, Current{}, 0.0, t.nu, t.input));
-  write_output(a.output, a.output.json ? json_report(*model, t, s) : text_report(*model, t, s));
+  if (!a.output.json) {
+    write_output(a.output, text_report(*model, t, s));
+    return;
+  }
+  const Json j = json_report(*model, t, s);
+  require_finite(j, "trim");
+  write_output(a.output, json_text(j));
 }
 
 }  // namespace

@@ -36,7 +36,7 @@ fs::path vessel_dir(const std::string& override_dir) {
 }
 
 void run(const VesselsArgs& a) {
-  check_output_path(a.output.out);
+  a.output.target().check({});
   const fs::path dir = vessel_dir(a.dir);
   std::vector<fs::path> files;
   for (const auto& e : fs::directory_iterator(dir))
