@@ -88,6 +88,31 @@ LinearModel6 linearize_full_taylor(const Vessel& vessel, const Current& current,
   return m;
 }
 
+Mat6 full_state_jacobian(const Model& model, const Current& current, double psi, const Vec3& nu,
+                         const InputVec& input, int side) {
+  if (const auto* vessel = dynamic_cast<const Vessel*>(&model)) {
+    OperatingPoint op;
+    op.p(2) = psi;
+    op.nu = nu;
+    op.force = vessel->external_force(input);
+    return linearize_full_taylor(*vessel, current, op).A;
+  }
+  require_finite(nu, "operating point velocity nu");
+  require_finite(psi, "operating point heading psi");
+  const double c = std::cos(psi), s = std::sin(psi);
+  const Vec3 nu_c = current_velocity(current, psi);
+  const Vec3 w = current_acceleration(current, psi, 1.0);
+  const ForceJacobians j = model.force_jacobians(nu, nu - nu_c, input, side);
+  Mat6 a = Mat6::Zero();
+  a(0, 2) = -s * nu(0) - c * nu(1);
+  a(1, 2) = c * nu(0) - s * nu(1);
+  a.block<3, 3>(0, 3) = rotation(psi);
+  const Vec3 d_rhs_d_psi = -(j.d_nu_r * w) - nu(2) * (model.current_inertia() * nu_c);
+  a.block<3, 1>(3, 2) = model.mass_matrix_inverse() * d_rhs_d_psi;
+  a.block<3, 3>(3, 3) = model.velocity_jacobian(current, psi, nu, input, side);
+  return a;
+}
+
 LinearModel3 linearize_velocity(const Vessel& vessel, const Current& current,
                                 const OperatingPoint& op, double tolerance) {
   if (!std::isfinite(tolerance) || tolerance < 0.0)

@@ -2,6 +2,8 @@
 // straight motion, and the critical speed by bracketing + TOMS 748.
 #include "shipstab/analysis/stability.h"
 
+#include "shipstab/analysis/trim.h"
+
 #include <fmt/format.h>
 
 #include <Eigen/Eigenvalues>
@@ -42,9 +44,13 @@ std::string_view to_string(CrossingKind kind) {
     case CrossingKind::kHopf:
       return "hopf";
     case CrossingKind::kUnstableThroughout:
+      return "unstable-throughout";
+    case CrossingKind::kStableAtEverySpeed:
+      return "stable-at-every-speed";
+    case CrossingKind::kUnstableAtEverySpeed:
       break;
   }
-  return "unstable-throughout";
+  return "unstable-at-every-speed";
 }
 
 std::string_view to_string(SolverStatus s) {
@@ -80,15 +86,28 @@ std::optional<Diagonal> diagonal_form(const Vessel& vessel) {
   return Diagonal{m(0, 0), m(1, 1), m(2, 2), ma(0, 0), ma(1, 1), d(1, 1), d(2, 2)};
 }
 
-Mat3 straight_jacobian(const Vessel& vessel, double u0) {
-  OperatingPoint op;
-  op.nu << u0, 0.0, 0.0;
-  return velocity_jacobian(vessel, Current{}, op);
-}
-
-bool by_descending_real(const std::complex<double>& a, const std::complex<double>& b) {
-  if (a.real() != b.real()) return a.real() > b.real();
-  return a.imag() > b.imag();
+// Straight motion at u0: the model an analysis at that speed uses (a speed-scaled model's copy
+// with U0 = u0, held in `scaled`), its trim ν and inputs. False (and *why) if the trim fails.
+bool straight_point(const Model& model, double u0, std::unique_ptr<Model>& scaled, Vec3& nu,
+                    InputVec& input, std::string* why) {
+  const Model* m = &model;
+  if (model.speed_scaled()) {
+    scaled = model.with_speed(u0);
+    m = scaled.get();
+  }
+  if (auto closed = m->straight_trim_closed_form(u0)) {  // no heap: the sweep's hot path
+    nu = closed->first;
+    input = closed->second;
+    return true;
+  }
+  const TrimResult t = trim_straight(*m, u0);
+  if (!t.usable()) {
+    if (why) *why = fmt::format("straight trim at u = {} m/s failed: {}", u0, t.brief_report());
+    return false;
+  }
+  nu = t.nu;
+  input = t.input;
+  return true;
 }
 
 }  // namespace
@@ -141,64 +160,92 @@ std::optional<double> critical_speed_closed_form(const Vessel& vessel) {
   return std::sqrt(d->d22 * d->d33 / (d->m11 * (d->a22 - d->a11)));  // eq. (24)
 }
 
+bool eigenvalue_order(const std::complex<double>& a, const std::complex<double>& b) {
+  if (a.real() != b.real()) return a.real() > b.real();
+  return a.imag() > b.imag();
+}
+
+template <int N>
+std::array<std::complex<double>, N> sorted_eigenvalues_fixed(const Eigen::Matrix<double, N, N>& a) {
+  std::array<std::complex<double>, N> out;
+  if constexpr (N == 2) {
+    out = eigenvalues_2x2(a);  // already in this order
+  } else {
+    const Eigen::EigenSolver<Eigen::Matrix<double, N, N>> es(a, false);
+    for (int i = 0; i < N; ++i) out[static_cast<std::size_t>(i)] = es.eigenvalues()(i);
+    std::sort(out.begin(), out.end(), eigenvalue_order);
+  }
+  return out;
+}
+template std::array<std::complex<double>, 2> sorted_eigenvalues_fixed<2>(const Eigen::Matrix2d&);
+template std::array<std::complex<double>, 3> sorted_eigenvalues_fixed<3>(const Mat3&);
+template std::array<std::complex<double>, 4> sorted_eigenvalues_fixed<4>(const Eigen::Matrix4d&);
+template std::array<std::complex<double>, 6> sorted_eigenvalues_fixed<6>(const Mat6&);
+
+std::optional<Mat3> straight_velocity_jacobian(const Model& model, double u0, std::string* why) {
+  std::unique_ptr<Model> scaled;
+  Vec3 nu;
+  InputVec input;
+  if (!straight_point(model, u0, scaled, nu, input, why)) return std::nullopt;
+  return (scaled ? *scaled : model).velocity_jacobian(Current{}, 0.0, nu, input);
+}
+
 namespace {
+
+template <std::size_t N>
+std::vector<std::complex<double>> to_vector(const std::array<std::complex<double>, N>& e) {
+  return {e.begin(), e.end()};
+}
 
 // 6×6 eigenvalues at straight motion; x and y never enter the dynamics (their columns of A are
 // zero), and with U_c = 0 neither does ψ in the velocity rows: those are structural zeros.
-std::vector<std::complex<double>> full_eigenvalues(const Vessel& vessel, double u0,
-                                                   bool keep_structural) {
-  OperatingPoint op;
-  op.nu << u0, 0.0, 0.0;
-  const LinearModel6 lin = linearize_full_taylor(vessel, Current{}, op);
-  std::vector<std::complex<double>> out;
-  if (keep_structural) {
-    const Eigen::EigenSolver<Mat6> es(lin.A, false);
-    for (int i = 0; i < 6; ++i) out.push_back(es.eigenvalues()(i));
-  } else {
-    // Deflate: det(λI − A) = λ² det(λI − A_ψν) (x, y columns zero); and if the ψ column of A_ψν
-    // is zero, another factor λ leaves the velocity block.
-    const Eigen::Matrix4d a4 = lin.A.block<4, 4>(2, 2);
-    if (a4.col(0).isZero(0.0)) {
-      const Eigen::EigenSolver<Mat3> es(a4.block<3, 3>(1, 1), false);
-      for (int i = 0; i < 3; ++i) out.push_back(es.eigenvalues()(i));
-    } else {
-      const Eigen::EigenSolver<Eigen::Matrix4d> es(a4, false);
-      for (int i = 0; i < 4; ++i) out.push_back(es.eigenvalues()(i));
-    }
-  }
-  std::sort(out.begin(), out.end(), by_descending_real);
-  return out;
+// nullopt (and *why) when the straight trim fails.
+std::optional<std::vector<std::complex<double>>> full_eigenvalues(const Model& model, double u0,
+                                                                  bool keep_structural,
+                                                                  std::string* why) {
+  std::unique_ptr<Model> scaled;
+  Vec3 nu;
+  InputVec input;
+  if (!straight_point(model, u0, scaled, nu, input, why)) return std::nullopt;
+  const Mat6 a = full_state_jacobian(scaled ? *scaled : model, Current{}, 0.0, nu, input);
+  if (keep_structural) return to_vector(sorted_eigenvalues_fixed<6>(a));
+  // Deflate: det(λI − A) = λ² det(λI − A_ψν) (x, y columns zero); and if the ψ column of A_ψν
+  // is zero, another factor λ leaves the velocity block.
+  const Eigen::Matrix4d a4 = a.block<4, 4>(2, 2);
+  if (a4.col(0).isZero(0.0)) return to_vector(sorted_eigenvalues_fixed<3>(a4.block<3, 3>(1, 1)));
+  return to_vector(sorted_eigenvalues_fixed<4>(a4));
+}
+
+std::optional<std::vector<std::complex<double>>> eigenvalues_or_why(const Model& model, double u0,
+                                                                    Subsystem subsystem,
+                                                                    std::string* why) {
+  if (subsystem == Subsystem::kFull) return full_eigenvalues(model, u0, true, why);
+  const auto a = straight_velocity_jacobian(model, u0, why);
+  if (!a) return std::nullopt;
+  if (subsystem == Subsystem::kSwayYaw)
+    return to_vector(sorted_eigenvalues_fixed<2>(a->block<2, 2>(1, 1)));
+  return to_vector(sorted_eigenvalues_fixed<3>(*a));
 }
 
 }  // namespace
 
-std::vector<std::complex<double>> eigenvalues_at(const Vessel& vessel, double u0,
+std::vector<std::complex<double>> eigenvalues_at(const Model& model, double u0,
                                                  Subsystem subsystem) {
-  switch (subsystem) {
-    case Subsystem::kSwayYaw: {
-      const auto e = eigenvalues_2x2(straight_jacobian(vessel, u0).block<2, 2>(1, 1));
-      return {e[0], e[1]};
-    }
-    case Subsystem::kVelocity: {
-      const Eigen::EigenSolver<Mat3> es(straight_jacobian(vessel, u0), false);
-      std::vector<std::complex<double>> out(3);
-      for (int i = 0; i < 3; ++i) out[static_cast<std::size_t>(i)] = es.eigenvalues()(i);
-      std::sort(out.begin(), out.end(), by_descending_real);
-      return out;
-    }
-    case Subsystem::kFull:
-      break;
-  }
-  return full_eigenvalues(vessel, u0, true);
+  std::string why;
+  auto e = eigenvalues_or_why(model, u0, subsystem, &why);
+  if (!e) throw NumericalFailure(why);
+  return std::move(*e);
 }
 
-double max_real_eigenvalue(const Vessel& vessel, double u0, Subsystem subsystem) {
+double max_real_eigenvalue(const Model& model, double u0, Subsystem subsystem, std::string* why) {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   if (subsystem == Subsystem::kSwayYaw) {
-    return eigenvalues_2x2(straight_jacobian(vessel, u0).block<2, 2>(1, 1))[0].real();
+    const auto a = straight_velocity_jacobian(model, u0, why);
+    return a ? eigenvalues_2x2(a->block<2, 2>(1, 1))[0].real() : kNaN;
   }
-  const auto e = subsystem == Subsystem::kFull ? full_eigenvalues(vessel, u0, false)
-                                               : eigenvalues_at(vessel, u0, subsystem);
-  return e.front().real();
+  const auto e = subsystem == Subsystem::kFull ? full_eigenvalues(model, u0, false, why)
+                                               : eigenvalues_or_why(model, u0, subsystem, why);
+  return e ? e->front().real() : kNaN;
 }
 
 bool CriticalSpeedOptions::is_valid(std::string* why) const {
@@ -228,25 +275,63 @@ std::string CriticalSpeedResult::brief_report() const {
   return out;
 }
 
-CriticalSpeedResult critical_speed(const Vessel& vessel, const CriticalSpeedOptions& options) {
+namespace {
+
+// A speed-scaled model: the same stability at u_min and u_max is the answer "at every speed".
+// Returns true when it answered (res filled); false to search for the crossing as usual.
+bool every_speed_answer(double fa, double fb, const CriticalSpeedOptions& options,
+                        CriticalSpeedResult& res) {
+  if ((fa > 0.0) != (fb > 0.0)) return false;
+  const bool unstable = fa > 0.0;
+  res.status = SolverStatus::kNoCrossing;
+  res.kind = unstable ? CrossingKind::kUnstableAtEverySpeed : CrossingKind::kStableAtEverySpeed;
+  res.residual = std::max(fa, fb);
+  res.message = fmt::format(
+      "{} at every speed: the model is speed-scaled (its derivatives scale with the design speed, "
+      "so the sign of max Re λ does not change with speed; max Re λ = {:.6g} 1/s at u = {} m/s, "
+      "{:.6g} 1/s at u = {} m/s)",
+      unstable ? "unstable" : "stable", fa, options.u_min, fb, options.u_max);
+  return true;
+}
+
+std::string not_finite_message(double u, const std::string& why) {
+  return why.empty() ? fmt::format("max Re λ is not finite at u = {} m/s", u)
+                     : fmt::format("numerical failure at u = {} m/s: {}", u, why);
+}
+
+}  // namespace
+
+CriticalSpeedResult critical_speed(const Model& model, const CriticalSpeedOptions& options) {
   CriticalSpeedResult res;
   if (std::string why; !options.is_valid(&why)) {
     res.status = SolverStatus::kInvalid;
     res.message = "invalid options: " + why;
     return res;
   }
-  if (options.subsystem == Subsystem::kSwayYaw)
-    res.closed_form = critical_speed_closed_form(vessel);
+  const auto* vessel = dynamic_cast<const Vessel*>(&model);
+  if (options.subsystem == Subsystem::kSwayYaw && vessel)
+    res.closed_form = critical_speed_closed_form(*vessel);
+  std::string failure;  // why the last evaluation was not finite (a failed trim)
   auto f = [&](double u) {
     ++res.evaluations;
-    return max_real_eigenvalue(vessel, u, options.subsystem);
+    failure.clear();
+    return max_real_eigenvalue(model, u, options.subsystem, &failure);
   };
   const double du = (options.u_max - options.u_min) / options.n_bracket;
   double a = options.u_min, fa = f(a);
   if (!std::isfinite(fa)) {
     res.status = SolverStatus::kNotConverged;
-    res.message = fmt::format("max Re λ is not finite at u = {} m/s", a);
+    res.message = not_finite_message(a, failure);
     return res;
+  }
+  if (model.speed_scaled()) {
+    const double fm = f(options.u_max);
+    if (!std::isfinite(fm)) {
+      res.status = SolverStatus::kNotConverged;
+      res.message = not_finite_message(options.u_max, failure);
+      return res;
+    }
+    if (every_speed_answer(fa, fm, options, res)) return res;
   }
   if (fa > 0.0) {
     res.status = SolverStatus::kNoCrossing;
@@ -265,7 +350,7 @@ CriticalSpeedResult critical_speed(const Vessel& vessel, const CriticalSpeedOpti
     fb = f(b);
     if (!std::isfinite(fb)) {
       res.status = SolverStatus::kNotConverged;
-      res.message = fmt::format("max Re λ is not finite at u = {} m/s", b);
+      res.message = not_finite_message(b, failure);
       return res;
     }
     if (fb > 0.0) {
@@ -297,7 +382,12 @@ CriticalSpeedResult critical_speed(const Vessel& vessel, const CriticalSpeedOpti
       bracket = {a, a};
       max_iter = 0;
     } else {
-      bracket = boost::math::tools::toms748_solve(f, a, b, fa, fb, tol, max_iter);
+      auto g = [&](double u) {  // a failed trim inside the bracket stops the solver
+        const double value = f(u);
+        if (!std::isfinite(value)) throw NumericalFailure(not_finite_message(u, failure));
+        return value;
+      };
+      bracket = boost::math::tools::toms748_solve(g, a, b, fa, fb, tol, max_iter);
     }
   } catch (const std::exception& e) {
     res.status = SolverStatus::kNotConverged;
@@ -306,9 +396,15 @@ CriticalSpeedResult critical_speed(const Vessel& vessel, const CriticalSpeedOpti
   }
   res.iterations = static_cast<int>(max_iter);
   const double u = 0.5 * (bracket.first + bracket.second);
-  const auto eig = eigenvalues_at(vessel, u, options.subsystem);
+  std::string why;
+  const auto eig = eigenvalues_or_why(model, u, options.subsystem, &why);
   res.evaluations += 1;
-  res.residual = max_real_eigenvalue(vessel, u, options.subsystem);
+  res.residual = max_real_eigenvalue(model, u, options.subsystem, &why);
+  if (!eig || !std::isfinite(res.residual)) {
+    res.status = SolverStatus::kNotConverged;
+    res.message = not_finite_message(u, why);
+    return res;
+  }
   if (max_iter >= static_cast<std::uintmax_t>(options.max_iterations) &&
       !tol(bracket.first, bracket.second)) {
     res.status = SolverStatus::kNotConverged;
@@ -319,9 +415,9 @@ CriticalSpeedResult critical_speed(const Vessel& vessel, const CriticalSpeedOpti
   }
   // The crossing eigenvalue: the one with the largest real part (structural zeros of kFull
   // excluded by comparing with the deflated maximum).
-  std::complex<double> crossing = eig.front();
+  std::complex<double> crossing = eig->front();
   double best = std::numeric_limits<double>::infinity();
-  for (const auto& l : eig) {
+  for (const auto& l : *eig) {
     const double dist = std::abs(l.real() - res.residual);
     if (dist < best) {
       best = dist;
@@ -329,7 +425,7 @@ CriticalSpeedResult critical_speed(const Vessel& vessel, const CriticalSpeedOpti
     }
   }
   double scale = 0.0;
-  for (const auto& l : eig) scale = std::max(scale, std::abs(l));
+  for (const auto& l : *eig) scale = std::max(scale, std::abs(l));
   res.kind =
       std::abs(crossing.imag()) <= 1e-9 * scale ? CrossingKind::kPitchfork : CrossingKind::kHopf;
   res.u_crit = u;
@@ -358,11 +454,8 @@ std::string resolve_parameter_key(const VesselSpec& spec, std::string_view name)
                                  ideal ? "idealized" : "general", name, valid));
 }
 
-namespace {
-
-std::optional<double> analytic_sensitivity(const Vessel& vessel, const std::string& key,
-                                           const CriticalSpeedOptions& options) {
-  if (options.subsystem != Subsystem::kSwayYaw) return std::nullopt;
+std::optional<double> critical_speed_derivative_closed_form(const Vessel& vessel,
+                                                            std::string_view key) {
   const auto d = diagonal_form(vessel);
   const auto u = critical_speed_closed_form(vessel);
   if (!d || !u) return std::nullopt;
@@ -381,23 +474,37 @@ std::optional<double> analytic_sensitivity(const Vessel& vessel, const std::stri
   return std::nullopt;
 }
 
-}  // namespace
+std::unique_ptr<Model> model_with(const Model& base, const std::vector<std::string>& keys,
+                                  const std::vector<double>& values) {
+  if (keys.size() != values.size())
+    throw InvalidInput(
+        fmt::format("model_with: {} keys but {} values", keys.size(), values.size()));
+  if (const auto* vessel = dynamic_cast<const Vessel*>(&base)) {
+    VesselSpec spec = vessel->spec();
+    for (std::size_t i = 0; i < keys.size(); ++i)
+      set_parameter(spec, base.parameters().at(keys[i]).key, values[i]);
+    return std::make_unique<Vessel>(std::move(spec));
+  }
+  std::unique_ptr<Model> out = base.clone();
+  for (std::size_t i = 0; i < keys.size(); ++i) out = out->with(keys[i], values[i]);
+  return out;
+}
 
-CriticalSpeedSensitivity critical_speed_sensitivity(const Vessel& vessel, std::string_view key,
+CriticalSpeedSensitivity critical_speed_sensitivity(const Model& model, std::string_view key,
                                                     const CriticalSpeedOptions& options,
                                                     double rel_step) {
   CriticalSpeedSensitivity s;
-  s.key = resolve_parameter_key(vessel.spec(), key);
-  s.value = get_parameter(vessel.spec(), s.key);
-  s.analytic = analytic_sensitivity(vessel, s.key, options);
+  s.key = model.parameters().at(key, "critical-speed sensitivity").key;
+  s.value = model.get(s.key);
+  if (const auto* vessel = dynamic_cast<const Vessel*>(&model);
+      vessel && options.subsystem == Subsystem::kSwayYaw)
+    s.analytic = critical_speed_derivative_closed_form(*vessel, s.key);
   if (!std::isfinite(rel_step) || !(rel_step > 0.0) || !(rel_step < 0.1))
     throw InvalidInput(fmt::format("sensitivity rel_step must be in (0, 0.1), got {}", rel_step));
   const bool forward = s.value == 0.0;
   s.step = forward ? rel_step : rel_step * std::abs(s.value);
   auto u_at = [&](double value) -> std::optional<double> {
-    VesselSpec spec = vessel.spec();
-    set_parameter(spec, s.key, value);
-    const CriticalSpeedResult r = critical_speed(Vessel(spec), options);
+    const CriticalSpeedResult r = critical_speed(*model.with(s.key, value), options);
     if (!r.usable()) {
       s.status = r.status;
       s.message = fmt::format("critical speed at {} = {}: {}", s.key, value, r.message);
@@ -422,10 +529,11 @@ CriticalSpeedSensitivity critical_speed_sensitivity(const Vessel& vessel, std::s
 }
 
 std::vector<CriticalSpeedSensitivity> critical_speed_sensitivities(
-    const Vessel& vessel, const CriticalSpeedOptions& options, double rel_step) {
+    const Model& model, const CriticalSpeedOptions& options, double rel_step) {
   std::vector<CriticalSpeedSensitivity> out;
   for (const char* k : {"a11", "a22", "a33"})
-    out.push_back(critical_speed_sensitivity(vessel, k, options, rel_step));
+    if (model.parameters().find(k))
+      out.push_back(critical_speed_sensitivity(model, k, options, rel_step));
   return out;
 }
 

@@ -4,7 +4,6 @@
 
 #include <fmt/format.h>
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -12,10 +11,12 @@
 #include <condition_variable>
 #include <exception>
 #include <iterator>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <thread>
+#include <type_traits>
 
 namespace shipstab::analysis {
 
@@ -65,19 +66,43 @@ bool SweepOptions::is_valid(std::string* why) const {
 
 namespace {
 
-bool by_descending_real(const std::complex<double>& a, const std::complex<double>& b) {
-  if (a.real() != b.real()) return a.real() > b.real();
-  return a.imag() > b.imag();
+void fail_point(SweepPoint& pt, int n_eig) {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  for (int i = 0; i < n_eig; ++i)
+    pt.eigenvalues[static_cast<std::size_t>(i)] = std::complex<double>(kNaN, kNaN);
+  pt.max_real = kNaN;
+  pt.stability = Stability::kUndetermined;
 }
 
-void compute_point(const Vessel& vessel, Subsystem subsystem, SweepPoint& pt) {
-  OperatingPoint op;
-  op.nu << pt.u0, 0.0, 0.0;
+// ∂ν̇/∂ν at straight motion. For the matrix vessel (M = Vessel, devirtualized: the hot path)
+// the closed-form straight trim is ν = (u0, 0, 0) and its Jacobian does not depend on the force,
+// so this is exactly straight_velocity_jacobian(vessel, u0) without computing the force.
+template <class M>
+bool straight_jacobian(const M& model, double u0, Mat3& a) {
+  if constexpr (std::is_same_v<M, Vessel>) {
+    OperatingPoint op;
+    op.nu << u0, 0.0, 0.0;
+    a = velocity_jacobian(model, Current{}, op);
+    return true;
+  } else {
+    const auto j = straight_velocity_jacobian(model, u0);
+    if (j) a = *j;
+    return j.has_value();
+  }
+}
+
+// One point; false when the straight trim failed (the point is NaN, "undetermined").
+template <class M>
+bool compute_point(const M& model, Subsystem subsystem, SweepPoint& pt) {
   double scale = 0.0;
   switch (subsystem) {
     case Subsystem::kSwayYaw: {
-      const Mat3 a = velocity_jacobian(vessel, Current{}, op);
-      const auto e = eigenvalues_2x2(a.block<2, 2>(1, 1));
+      Mat3 a;
+      if (!straight_jacobian(model, pt.u0, a)) {
+        fail_point(pt, 2);
+        return false;
+      }
+      const auto e = sorted_eigenvalues_fixed<2>(a.block<2, 2>(1, 1));
       pt.eigenvalues[0] = e[0];
       pt.eigenvalues[1] = e[1];
       pt.max_real = e[0].real();
@@ -85,26 +110,37 @@ void compute_point(const Vessel& vessel, Subsystem subsystem, SweepPoint& pt) {
       break;
     }
     case Subsystem::kVelocity: {
-      const Mat3 a = velocity_jacobian(vessel, Current{}, op);
-      const Eigen::EigenSolver<Mat3> es(a, false);
-      for (int i = 0; i < 3; ++i) pt.eigenvalues[static_cast<std::size_t>(i)] = es.eigenvalues()(i);
-      std::sort(pt.eigenvalues.begin(), pt.eigenvalues.begin() + 3, by_descending_real);
-      pt.max_real = pt.eigenvalues[0].real();
-      for (int i = 0; i < 3; ++i)
-        scale = std::max(scale, std::abs(pt.eigenvalues[static_cast<std::size_t>(i)]));
+      Mat3 a;
+      if (!straight_jacobian(model, pt.u0, a)) {
+        fail_point(pt, 3);
+        return false;
+      }
+      const auto e = sorted_eigenvalues_fixed<3>(a);
+      std::copy(e.begin(), e.end(), pt.eigenvalues.begin());
+      pt.max_real = e[0].real();
+      for (const auto& l : e) scale = std::max(scale, std::abs(l));
       break;
     }
     case Subsystem::kFull: {
-      const auto e = eigenvalues_at(vessel, pt.u0, Subsystem::kFull);
+      pt.max_real = max_real_eigenvalue(model, pt.u0, Subsystem::kFull);
+      if (!std::isfinite(pt.max_real)) {
+        fail_point(pt, 6);
+        return false;
+      }
+      const auto e = eigenvalues_at(model, pt.u0, Subsystem::kFull);
       for (std::size_t i = 0; i < 6; ++i) {
         pt.eigenvalues[i] = e[i];
         scale = std::max(scale, std::abs(e[i]));
       }
-      pt.max_real = max_real_eigenvalue(vessel, pt.u0, Subsystem::kFull);
       break;
     }
   }
   pt.stability = classify(pt.max_real, scale);
+  return true;
+}
+
+bool compute_any(const Model& model, const Vessel* vessel, Subsystem subsystem, SweepPoint& pt) {
+  return vessel ? compute_point(*vessel, subsystem, pt) : compute_point(model, subsystem, pt);
 }
 
 struct Grid {
@@ -122,53 +158,59 @@ struct Grid {
   }
 };
 
-// Computes [first, last) of the grid into chunk (vessel rebuilt per parameter block, cached).
-void compute_chunk(const VesselSpec& base, const Vessel& base_vessel, const Grid& grid, long first,
-                   long last, SweepChunk& chunk) {
+// Computes [first, last) of the grid into chunk (model rebuilt per parameter block, cached).
+// Returns the number of points whose straight trim failed.
+long compute_chunk(const Model& base, const Grid& grid, long first, long last, SweepChunk& chunk) {
   const SweepOptions& o = *grid.options;
   chunk.first_index = first;
   chunk.points.resize(static_cast<std::size_t>(last - first));
   chunk.text.clear();
-  std::optional<Vessel> cached;
-  long cached_block = -1;
+  std::unique_ptr<Model> cached;
+  const Model* model = &base;
+  const Vessel* vessel = dynamic_cast<const Vessel*>(&base);
+  long cached_block = -1, failed = 0;
   const std::size_t np = o.parameters.size();
   std::array<double, 2> values{};
   for (long idx = first; idx < last; ++idx) {
     const long block = grid.param_block(idx);
     if (np > 0 && block != cached_block) {
-      VesselSpec spec = base;
-      for (std::size_t a = 0; a < np; ++a) {
-        values[a] = grid.param_value(a, block);
-        set_parameter(spec, grid.keys[a], values[a]);
-      }
+      std::vector<double> v(np);
+      for (std::size_t a = 0; a < np; ++a) v[a] = values[a] = grid.param_value(a, block);
       try {
-        cached.emplace(std::move(spec));
+        cached = model_with(base, grid.keys, v);
       } catch (const InvalidInput& e) {
         std::string at;
         for (std::size_t a = 0; a < np; ++a)
           at += fmt::format("{}{} = {}", a ? ", " : "", grid.keys[a], values[a]);
         throw InvalidInput(fmt::format("sweep point ({}): {}", at, e.what()));
       }
+      model = cached.get();
+      vessel = dynamic_cast<const Vessel*>(model);
       cached_block = block;
     }
     SweepPoint& pt = chunk.points[static_cast<std::size_t>(idx - first)];
     pt.index = idx;
     pt.u0 = grid_value(o.u_min, o.u_max, o.n_u, idx % o.n_u);
     pt.parameter = values;
-    compute_point(np > 0 ? *cached : base_vessel, o.subsystem, pt);
+    if (!compute_any(*model, vessel, o.subsystem, pt)) ++failed;
   }
+  return failed;
 }
 
 }  // namespace
 
 SweepSummary run_sweep(const VesselSpec& base, const SweepOptions& options, const SweepSink& sink,
                        const SweepFormatter& formatter) {
+  return run_sweep(Vessel(base), options, sink, formatter);
+}
+
+SweepSummary run_sweep(const Model& base, const SweepOptions& options, const SweepSink& sink,
+                       const SweepFormatter& formatter) {
   const auto t0 = std::chrono::steady_clock::now();
   if (std::string why; !options.is_valid(&why)) throw InvalidInput("sweep options: " + why);
   SweepSummary summary;
   Grid grid{&options, {}, 1, 1, 0};
-  for (const auto& ax : options.parameters)
-    grid.keys.push_back(resolve_parameter_key(base, ax.name));
+  for (const auto& ax : options.parameters) grid.keys.push_back(base.parameters().at(ax.name).key);
   if (options.parameters.size() >= 1) grid.n_p0 = options.parameters[0].n;
   if (options.parameters.size() >= 2) grid.n_p1 = options.parameters[1].n;
   const long max_points = 4'000'000'000L;
@@ -181,7 +223,7 @@ SweepSummary run_sweep(const VesselSpec& base, const SweepOptions& options, cons
   // Shard K of N: the contiguous block [K T / N, (K + 1) T / N) of the flattened index.
   summary.first_index = options.shard_index * grid.total / options.shard_count;
   summary.end_index = (options.shard_index + 1) * grid.total / options.shard_count;
-  const Vessel base_vessel(base);
+  std::atomic<long> failed_points{0};
 
   unsigned threads = options.threads ? options.threads : std::thread::hardware_concurrency();
   threads = std::max(1u, std::min(threads, 256u));
@@ -191,7 +233,7 @@ SweepSummary run_sweep(const VesselSpec& base, const SweepOptions& options, cons
   auto compute = [&](long chunk_no, SweepChunk& chunk) {
     const long first = summary.first_index + chunk_no * options.chunk_points;
     const long last = std::min(summary.end_index, first + options.chunk_points);
-    compute_chunk(base, base_vessel, grid, first, last, chunk);
+    failed_points += compute_chunk(base, grid, first, last, chunk);
     if (formatter) formatter(chunk);
   };
   auto deliver = [&](const SweepChunk& chunk) {
@@ -269,15 +311,25 @@ SweepSummary run_sweep(const VesselSpec& base, const SweepOptions& options, cons
     for (auto& t : pool) t.join();
     if (failure) std::rethrow_exception(failure);
   }
-  summary.status = SolverStatus::kConverged;
+  summary.failed_points = failed_points.load();
+  summary.status =
+      summary.failed_points == 0 ? SolverStatus::kConverged : SolverStatus::kNotConverged;
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   summary.message = fmt::format("{} points ({} of {} in shard {}/{}) in {:.3f} s on {} threads",
                                 summary.points, span, grid.total, options.shard_index + 1,
                                 options.shard_count, summary.seconds, threads);
+  if (summary.failed_points > 0)
+    summary.message +=
+        fmt::format("; the straight trim failed at {} points (NaN, 'undetermined' in the output)",
+                    summary.failed_points);
   return summary;
 }
 
 std::vector<SweepPoint> sweep(const VesselSpec& base, const SweepOptions& options) {
+  return sweep(Vessel(base), options);
+}
+
+std::vector<SweepPoint> sweep(const Model& base, const SweepOptions& options) {
   std::vector<SweepPoint> out;
   run_sweep(base, options,
             [&](const SweepChunk& c) { out.insert(out.end(), c.points.begin(), c.points.end()); });

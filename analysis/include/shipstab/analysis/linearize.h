@@ -33,6 +33,14 @@ LinearModel3 linearize_velocity_taylor(const Vessel& vessel, const Current& curr
 LinearModel6 linearize_full_taylor(const Vessel& vessel, const Current& current,
                                    const OperatingPoint& op);
 
+/// ∂(ṗ, ν̇)/∂(p, ν) (6×6) of any model at heading ψ, velocity ν and inputs, in a current:
+/// ṗ = R(ψ)ν as in linearize_full_taylor, ∂ν̇/∂ν = model.velocity_jacobian and
+///   ∂ν̇/∂ψ = M⁻¹ (−∂τ/∂ν_r · w − K r ν_c),  w = ∂ν_c/∂ψ, K = model.current_inertia()
+/// (ν_r = ν − ν_c(ψ), ν̇_c = w r, ∂ν̇_c/∂ψ = −r ν_c). For a matrix vessel this is exactly
+/// linearize_full_taylor(vessel, …).A (that code is used). `side` as Model::force_jacobians.
+Mat6 full_state_jacobian(const Model& model, const Current& current, double psi, const Vec3& nu,
+                         const InputVec& input, int side = +1);
+
 /// Equilibrium variants (Drake's Linearize): throw InvalidInput if |nu_dot| is not ≤
 /// tolerance · (1 + |M⁻¹ force| + |M⁻¹ D(nu_r) nu_r|) at the point (relative test; default 1e−8).
 LinearModel3 linearize_velocity(const Vessel& vessel, const Current& current,

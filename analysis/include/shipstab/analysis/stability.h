@@ -1,9 +1,17 @@
 // Directional stability: the sway–yaw system of eq. (20)–(22), eigenvalue sweeps over u0 and
 // over vessel parameters, and the critical speed of eq. (24) with a numerical root finder.
+//
+// Every analysis takes any model (`const Model&`; a Vessel binds to it). "Straight motion at u0"
+// is trim_straight(model.with_speed(u0) for a speed-scaled model, else model, u0) (trim.h), and
+// the linearization is the model's velocity_jacobian at that trim, without current. For the
+// matrix vessel the closed-form trim is ν = (u0, 0, 0) and velocity_jacobian is the analytic
+// one, so its numbers are those of the technical note bit for bit. The closed forms of
+// eq. (21)–(24) stay `const Vessel&` oracles.
 #pragma once
 
 #include <array>
 #include <complex>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -37,18 +45,31 @@ std::optional<std::array<double, 2>> sway_yaw_eigenvalues_closed_form(const Vess
 /// (couplings present, or a22 ≤ a11 so that the ship is stable at every speed).
 std::optional<double> critical_speed_closed_form(const Vessel& vessel);
 
+/// ∂ν̇/∂ν about straight motion at surge speed u0 without current (see the top of this file).
+/// nullopt when the straight trim fails; `why` (if given) then says why. Allocation-free for a
+/// model with a closed-form straight trim that is not speed-scaled (the matrix vessel).
+std::optional<Mat3> straight_velocity_jacobian(const Model& model, double u0,
+                                               std::string* why = nullptr);
+
 /// Eigenvalues of the chosen subsystem about straight motion at surge speed u0 (no current).
-std::vector<std::complex<double>> eigenvalues_at(const Vessel& vessel, double u0,
+/// Throws NumericalFailure naming u0 when the straight trim fails.
+std::vector<std::complex<double>> eigenvalues_at(const Model& model, double u0,
                                                  Subsystem subsystem = Subsystem::kSwayYaw);
 /// The largest real part of those eigenvalues, ignoring the pose's structural zeros (kFull).
-double max_real_eigenvalue(const Vessel& vessel, double u0,
-                           Subsystem subsystem = Subsystem::kSwayYaw);
+/// NaN when the straight trim fails (never a plausible number); `why` then says why.
+double max_real_eigenvalue(const Model& model, double u0, Subsystem subsystem = Subsystem::kSwayYaw,
+                           std::string* why = nullptr);
 
 enum class CrossingKind {
   kNone,                ///< stable throughout the range: no crossing
   kPitchfork,           ///< a real eigenvalue crosses zero (steady-turn branches split off)
   kHopf,                ///< a complex pair crosses the imaginary axis (oscillatory instability)
   kUnstableThroughout,  ///< unstable already at the lower end of the range
+  /// A speed-scaled model (Model::speed_scaled: derivative coefficients about the design speed)
+  /// whose straight motion is stable at both ends of the range: stable at every speed.
+  kStableAtEverySpeed,
+  /// The same, unstable at both ends: unstable at every speed.
+  kUnstableAtEverySpeed,
 };
 std::string_view to_string(CrossingKind kind);
 
@@ -79,7 +100,11 @@ struct CriticalSpeedResult {
 };
 
 /// First u in [u_min, u_max] where the largest real eigenvalue changes sign (TOMS 748).
-CriticalSpeedResult critical_speed(const Vessel& vessel, const CriticalSpeedOptions& options = {});
+/// `closed_form` is eq. (24) for a matrix vessel where it applies. A speed-scaled model whose
+/// stability is the same at u_min and u_max gets kind kStableAtEverySpeed/kUnstableAtEverySpeed
+/// (status kNoCrossing). A straight trim that fails at a speed of the search is a numerical
+/// failure: status kNotConverged, the speed and the trim's report in the message.
+CriticalSpeedResult critical_speed(const Model& model, const CriticalSpeedOptions& options = {});
 
 // ---- Added after the agreed API (additions only) -------------------------------------------
 
@@ -92,6 +117,26 @@ std::array<std::complex<double>, 2> eigenvalues_2x2(const Eigen::Matrix2d& a);
 /// ship, added_mass.aNN on a general one), L → length (idealized), xg → rigid_body.xg (general).
 /// Throws InvalidInput("unknown parameter 'X' (valid: …)") listing aliases and keys.
 std::string resolve_parameter_key(const VesselSpec& spec, std::string_view name);
+
+/// The one eigenvalue order of shipstab (trim.h sorted_eigenvalues): descending real part, then
+/// descending imaginary part.
+bool eigenvalue_order(const std::complex<double>& a, const std::complex<double>& b);
+/// Eigenvalues of a fixed-size real matrix in that order, without heap allocation (the sweep's
+/// hot path). Instantiated for N = 2 (closed form, eigenvalues_2x2), 3, 4 and 6.
+template <int N>
+std::array<std::complex<double>, N> sorted_eigenvalues_fixed(const Eigen::Matrix<double, N, N>& a);
+
+/// ∂u_crit/∂(key) of eq. (24) differentiated by hand (see critical_speed_sensitivity) for the
+/// added-mass keys of a matrix vessel with diagonal M and D_l; nullopt where it does not apply
+/// (couplings, a22 ≤ a11, other keys). The one home of this derivative (stability and tune).
+std::optional<double> critical_speed_derivative_closed_form(const Vessel& vessel,
+                                                            std::string_view key);
+
+/// The model with several keys (or aliases) changed at once. For a matrix vessel every key is
+/// set before the vessel is validated (as a vessel file with those values); other models apply
+/// Model::with key by key. Throws InvalidInput naming the key for an invalid model.
+std::unique_ptr<Model> model_with(const Model& base, const std::vector<std::string>& keys,
+                                  const std::vector<double>& values);
 
 /// ∂u_crit/∂(one vessel parameter), by the vessel-file key (aliases accepted).
 struct CriticalSpeedSensitivity {
@@ -109,11 +154,13 @@ struct CriticalSpeedSensitivity {
 /// `analytic` is set for these keys when eq. (24) applies and the subsystem is kSwayYaw; other
 /// keys get only `numeric`. The numeric step is h = rel_step · |value| (rel_step if value = 0,
 /// forward difference then, since added masses are ≥ 0). Unknown keys throw InvalidInput.
-CriticalSpeedSensitivity critical_speed_sensitivity(const Vessel& vessel, std::string_view key,
+/// Any model: keys of model.parameters(); `analytic` only for a matrix vessel.
+CriticalSpeedSensitivity critical_speed_sensitivity(const Model& model, std::string_view key,
                                                     const CriticalSpeedOptions& options = {},
                                                     double rel_step = 1e-4);
-/// The three added-mass sensitivities a11, a22, a33 (in that order).
+/// The added-mass sensitivities a11, a22, a33 (in that order; those of the three aliases the
+/// model's parameter table has).
 std::vector<CriticalSpeedSensitivity> critical_speed_sensitivities(
-    const Vessel& vessel, const CriticalSpeedOptions& options = {}, double rel_step = 1e-4);
+    const Model& model, const CriticalSpeedOptions& options = {}, double rel_step = 1e-4);
 
 }  // namespace shipstab::analysis

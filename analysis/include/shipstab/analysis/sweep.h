@@ -18,8 +18,8 @@
 
 namespace shipstab::analysis {
 
-/// One vessel parameter axis: linspace(from, to, n) of the key (aliases of
-/// resolve_parameter_key accepted: a11, a22, a33, L, xg).
+/// One model parameter axis: linspace(from, to, n) of a key of model.parameters() (its aliases
+/// accepted: a11, a22, a33, L, xg on the matrix vessel).
 struct ParameterAxis {
   std::string name{};  ///< vessel-file key or alias
   double from{0.0};    ///< first value [the key's unit]
@@ -74,15 +74,24 @@ struct SweepSummary {
   unsigned threads{1};
   double seconds{0.0};                        ///< wall time
   std::vector<std::string> parameter_keys{};  ///< resolved keys of the axes
+  /// Points whose straight trim failed (NaN eigenvalues, "undetermined"); status is then
+  /// kNotConverged and the message says so.
+  long failed_points{0};
   std::string message{};
 };
 
-/// Runs the sweep of `base` and streams it to `sink`; at most ~2 × threads chunks are alive at
-/// a time. Invalid options throw InvalidInput naming the option; a parameter value that makes
-/// the vessel invalid throws InvalidInput naming the key and value (first such chunk in order).
+/// Runs the sweep of `base` (any model; the model per parameter value from model_with, i.e.
+/// Model::with) and streams it to `sink`; at most ~2 × threads chunks are alive at a time.
+/// Invalid options throw InvalidInput naming the option; a parameter value that makes the model
+/// invalid throws InvalidInput naming the key and value (first such chunk in order). A point
+/// whose straight trim fails is NaN/"undetermined" and counted in failed_points.
+SweepSummary run_sweep(const Model& base, const SweepOptions& options, const SweepSink& sink,
+                       const SweepFormatter& formatter = {});
+/// The matrix vessel of a spec (thin wrapper).
 SweepSummary run_sweep(const VesselSpec& base, const SweepOptions& options, const SweepSink& sink,
                        const SweepFormatter& formatter = {});
 /// Convenience: the whole (shard of the) grid in memory.
+std::vector<SweepPoint> sweep(const Model& base, const SweepOptions& options);
 std::vector<SweepPoint> sweep(const VesselSpec& base, const SweepOptions& options);
 
 /// Grid values: linspace(lo, hi, n), the last exactly hi.

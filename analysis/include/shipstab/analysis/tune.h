@@ -1,5 +1,6 @@
-// Added-mass tuning: choose a subset of the added-mass parameters (a11, a22, a33; on a general
-// vessel also the couplings a12, a13, a23) so that the vessel meets stability targets — the
+// Parameter tuning: choose a subset of the model's parameters (any key of its parameter table:
+// added mass a11, a22, a33, couplings a12, a13, a23 on a general vessel, damping.cdy, …) so that
+// the model meets stability targets — the
 // critical speed of eq. (24), the growth rate σ of the unstable mode at a given speed, a
 // steady-turn pivot point, or user-defined targets — by bounded minimisation with NLopt.
 //
@@ -11,6 +12,7 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -47,14 +49,16 @@ std::string tune_algorithm_names();
 /// as is. Throws InvalidInput naming the parameter otherwise.
 std::string resolve_added_mass_key(const VesselSpec& spec, std::string_view name);
 
-/// One free parameter, by short name or full key (see resolve_added_mass_key).
+/// One free parameter: any key of the model's parameter table, or one of its aliases (a11, a22,
+/// a33, damping.cdy, length, coefficients.Y.v, …).
 struct FreeParameter {
   std::string name{};
-  /// Lower bound in the key's unit ([-] for ratios, kg / kg m / kg m² for absolute terms).
-  /// Unset: 0 for a diagonal term; −½ sqrt(M_ii M_jj) (rigid-body diagonal) for a coupling.
+  /// Lower bound in the key's unit. Unset: the table's default (ParameterTable::tune_bounds);
+  /// for the added-mass keys that is today's: a ratio [0, 2]; on a general matrix vessel an
+  /// absolute diagonal term [0, 2 M_RB,ii] and a coupling ±½ sqrt(M_RB,ii M_RB,jj) (these depend
+  /// on the vessel's mass, so the tuner supplies them; see tune.cpp vessel_added_mass_bounds).
   std::optional<double> lower{};
-  /// Upper bound. Unset: 2 for a ratio, 2 M_RB,ii for an absolute diagonal term,
-  /// +½ sqrt(M_ii M_jj) for a coupling.
+  /// Upper bound (unset: as above).
   std::optional<double> upper{};
 };
 
@@ -87,6 +91,9 @@ struct CustomTarget {
   double scale{1.0};  ///< > 0, in the unit of value
   double weight{1.0};
   std::function<double(const Vessel&)> evaluate{};
+  /// The same for any model; used instead of `evaluate` when set (required for a model that is
+  /// not a matrix vessel).
+  std::function<double(const Model&)> evaluate_model{};
 };
 
 struct TuneTargets {
@@ -164,7 +171,10 @@ struct TuneResult {
   int infeasible_evaluations{0};
   double objective{0.0};  ///< f at the returned point
   std::vector<TuneHistoryEntry> history{};
-  VesselSpec spec{};  ///< the tuned spec (closest point reached when not met)
+  VesselSpec spec{};  ///< the tuned spec of a matrix vessel (closest point reached when not met)
+  /// The tuned model (any form; its to_toml() is the tuned vessel file); null when the returned
+  /// point is not a valid model.
+  std::shared_ptr<const Model> model{};
   /// True for kTargetsMet only; kNotReachable still carries the closest point in spec.
   bool usable() const { return status == TuneStatus::kTargetsMet; }
   std::string brief_report() const;
@@ -180,12 +190,20 @@ struct CriticalSpeedMeasure {
   std::string note{};
 };
 /// Throws NumericalFailure if the critical-speed solver itself fails.
-CriticalSpeedMeasure critical_speed_measure(const Vessel& vessel,
+/// Any model (eq. (24) continuation only for a matrix vessel); a speed-scaled model stable at
+/// every speed is treated as "stable throughout", unstable at every speed as "unstable
+/// throughout".
+CriticalSpeedMeasure critical_speed_measure(const Model& model,
                                             const CriticalSpeedOptions& options = {});
 
-/// Tunes `free` parameters of `spec` to meet `targets`. Never throws for a run that started:
-/// failures are reported in the status. Throws InvalidInput naming the parameter or option for
-/// invalid input (unknown key, lower > upper, empty targets, non-positive target, bad options).
+/// Tunes `free` parameters of `model` (keys of model.parameters(); the model at each point from
+/// Model::with) to meet `targets`. Never throws for a run that started: failures are reported in
+/// the status. Throws InvalidInput naming the parameter or option for invalid input (unknown
+/// key, lower > upper, empty targets, non-positive target, bad options, a pivot target on a
+/// model that is not a matrix vessel).
+TuneResult tune(const Model& model, const std::vector<FreeParameter>& free,
+                const TuneTargets& targets, const TuneOptions& options = {});
+/// The matrix vessel of a spec (thin wrapper; result.spec is the tuned spec).
 TuneResult tune(const VesselSpec& spec, const std::vector<FreeParameter>& free,
                 const TuneTargets& targets, const TuneOptions& options = {});
 
