@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "cli_common.h"
+#include "model_options.h"
 #include "shipstab/analysis/stability.h"
 
 namespace shipstab::cli {
@@ -29,22 +30,24 @@ void run(const CriticalSpeedArgs& a) {
   check_count(a.n_bracket, "--n-bracket", 1, 1'000'000);
   o.n_bracket = a.n_bracket;
   o.subsystem = a.subsystem;
-  const Vessel vessel(resolve_spec(a.vessel));
-  const analysis::CriticalSpeedResult r = analysis::critical_speed(vessel, o);
+  const std::unique_ptr<Model> model = resolve_model(a.vessel);  // any form
+  const auto* vessel = dynamic_cast<const Vessel*>(model.get());
+  const analysis::CriticalSpeedResult r = analysis::critical_speed(*model, o);
   if (r.status == analysis::SolverStatus::kNotConverged ||
       r.status == analysis::SolverStatus::kInvalid)
     throw NumericalFailure("critical speed did not converge: " + r.message);
 
   std::string closed_reason;
   if (!r.closed_form) {
-    closed_reason = o.subsystem != analysis::Subsystem::kSwayYaw
-                        ? "eq. (24) is for the sway-yaw subsystem"
-                        : (analysis::sway_yaw_matrix_closed_form(vessel, 1.0)
-                               ? "a22 <= a11: stable at every speed"
-                               : "vessel has couplings or isotropic sway drag");
+    closed_reason =
+        o.subsystem != analysis::Subsystem::kSwayYaw ? "eq. (24) is for the sway-yaw subsystem"
+        : !vessel ? fmt::format("eq. (24) is for the matrix vessel, not a {} model", model->form())
+                  : (analysis::sway_yaw_matrix_closed_form(*vessel, 1.0)
+                         ? "a22 <= a11: stable at every speed"
+                         : "vessel has couplings or isotropic sway drag");
   }
   std::vector<analysis::CriticalSpeedSensitivity> sens;
-  if (r.usable()) sens = analysis::critical_speed_sensitivities(vessel, o);
+  if (r.usable()) sens = analysis::critical_speed_sensitivities(*model, o);
 
   std::string out;
   if (a.output.json) {
@@ -78,6 +81,11 @@ void run(const CriticalSpeedArgs& a) {
     if (r.u_crit) {
       out += fmt::format("numerical u_crit:      {} m/s\n", num(*r.u_crit));
       out += fmt::format("crossing kind:         {}\n", to_string(r.kind));
+    } else if (r.kind == analysis::CrossingKind::kStableAtEverySpeed ||
+               r.kind == analysis::CrossingKind::kUnstableAtEverySpeed) {
+      out += fmt::format(
+          "numerical u_crit:      none: {} at every speed (speed-scaled model)\n",
+          r.kind == analysis::CrossingKind::kStableAtEverySpeed ? "stable" : "unstable");
     } else if (r.kind == analysis::CrossingKind::kNone) {
       out += fmt::format("numerical u_crit:      none: stable throughout the range [{}, {}] m/s\n",
                          num(o.u_min), num(o.u_max));

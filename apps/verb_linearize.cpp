@@ -1,13 +1,14 @@
 // `shipstab linearize`: the analytic Jacobian of eq. (9) at one operating point.
 #include <fmt/format.h>
 
-#include <Eigen/Eigenvalues>
-#include <algorithm>
 #include <memory>
+#include <vector>
 
 #include "cli_common.h"
+#include "model_options.h"
 #include "shipstab/analysis/linearize.h"
 #include "shipstab/analysis/stability.h"
+#include "shipstab/analysis/trim.h"
 
 namespace shipstab::cli {
 
@@ -20,6 +21,7 @@ struct LinearizeArgs {
   std::string current{}, force{};
   bool equilibrium{false};
   double tolerance{1e-8};
+  std::vector<std::string> inputs{};
 };
 
 std::string matrix_text(const Eigen::MatrixXd& m) {
@@ -49,8 +51,72 @@ std::string vector_json(const Eigen::VectorXd& v) {
   return out + "]";
 }
 
+std::string names_json(const Model& model) {
+  std::string out = "[";
+  for (const auto& i : model.inputs()) out += (out.size() > 1 ? ", " : "") + json_str(i.name);
+  return out + "]";
+}
+
+// A model with inputs beyond the external force (rudder, propeller, …): linearize at its
+// straight trim at --u (inputs named by --input held at their values), no current.
+void run_trimmed(const LinearizeArgs& a, const Model& base) {
+  const double u = parse_number(a.u, "--u");
+  if (parse_number(a.v, "--v") != 0.0 || parse_number(a.r, "--r") != 0.0 || !a.force.empty() ||
+      !a.current.empty())
+    throw UsageError(fmt::format(
+        "--v/--r/--force/--current: a {} model (inputs {}) is linearized at its straight trim "
+        "at --u; fix inputs with --input NAME=VALUE",
+        base.form(), base.input_names()));
+  const std::unique_ptr<Model> model = base.with_speed(u);
+  TrimRequest request = model->straight_trim_request(u);
+  for (const int i : apply_inputs(*model, a.inputs, "--input", request.input))
+    std::erase(request.free_inputs, std::string(model->inputs()[static_cast<std::size_t>(i)].name));
+  const analysis::TrimResult t = analysis::trim(*model, request);
+  if (!t.usable()) throw NumericalFailure("linearize: " + t.brief_report());
+  const analysis::ModelLinearization lin =
+      analysis::linearize_model(*model, Current{}, 0.0, t.nu, t.input);
+  const auto eig = analysis::sorted_eigenvalues(lin.A);
+  std::string out;
+  if (a.output.json) {
+    out += fmt::format("{{\n  \"nu\": {},\n  \"inputs\": {},\n  \"input\": {},\n",
+                       vector_json(t.nu), names_json(*model), vector_json(t.input));
+    out += fmt::format("  \"trim\": {},\n", json_str(t.brief_report()));
+    out += fmt::format("  \"A\": {},\n  \"B\": {},\n  \"f0\": {},\n", matrix_json(lin.A),
+                       matrix_json(lin.B), vector_json(lin.f0));
+    out += "  \"eigenvalues\": [";
+    for (std::size_t i = 0; i < eig.size(); ++i)
+      out += fmt::format("{}{{\"re\": {}, \"im\": {}}}", i ? ", " : "", json_num(eig[i].real()),
+                         json_num(eig[i].imag()));
+    out += "]\n}\n";
+  } else {
+    out += fmt::format("straight trim at u = {} m/s: nu = ({}, {}, {}) [m/s, m/s, rad/s]\n", num(u),
+                       num(t.nu(0)), num(t.nu(1)), num(t.nu(2)));
+    out += t.brief_report() + "\n";
+    for (int i = 0; i < model->input_count(); ++i) {
+      const InputInfo& in = model->inputs()[static_cast<std::size_t>(i)];
+      out += fmt::format("input {} = {} {}\n", in.name, num(t.input(i)), in.unit);
+    }
+    out += "A = d nu_dot / d nu [1/s; rows u, v, r]:\n" + matrix_text(lin.A);
+    out +=
+        fmt::format("B = d nu_dot / d input [rows u, v, r; columns {}]:\n", model->input_names());
+    out += matrix_text(lin.B);
+    out += "f0 = nu_dot at the point:\n" + matrix_text(lin.f0.transpose());
+    out += "eigenvalues of A [1/s]:\n";
+    for (const auto& l : eig) out += fmt::format("  {} {:+}i\n", num(l.real()), l.imag());
+  }
+  write_output(a.output, out);
+}
+
 void run(const LinearizeArgs& a) {
   check_output_path(a.output.out);
+  const std::unique_ptr<Model> model = resolve_model(a.vessel);  // any form
+  const auto* found = dynamic_cast<const Vessel*>(model.get());
+  if (!found || !a.inputs.empty()) {
+    if (found) throw UsageError("--input: the matrix vessel's inputs are --force Fu,Fv,Fr");
+    run_trimmed(a, *model);
+    return;
+  }
+  const Vessel& vessel = *found;
   analysis::OperatingPoint op;
   op.nu << parse_number(a.u, "--u"), parse_number(a.v, "--v"), parse_number(a.r, "--r");
   op.p << 0.0, 0.0, parse_number(a.psi, "--psi");
@@ -58,17 +124,11 @@ void run(const LinearizeArgs& a) {
   const Current current = a.current.empty() ? Current{} : parse_current(a.current, "--current");
   if (!(a.tolerance > 0.0))
     throw UsageError(fmt::format("--tolerance must be > 0, got {}", a.tolerance));
-  const Vessel vessel(resolve_spec(a.vessel));
 
   const analysis::LinearModel3 lin =
       a.equilibrium ? analysis::linearize_velocity(vessel, current, op, a.tolerance)
                     : analysis::linearize_velocity_taylor(vessel, current, op);
-  const Eigen::EigenSolver<Mat3> es(lin.A, false);
-  std::vector<std::complex<double>> eig;
-  for (int i = 0; i < 3; ++i) eig.push_back(es.eigenvalues()(i));
-  std::sort(eig.begin(), eig.end(), [](const auto& x, const auto& y) {
-    return x.real() != y.real() ? x.real() > y.real() : x.imag() > y.imag();
-  });
+  const auto eig = analysis::sorted_eigenvalues_fixed<3>(lin.A);
   const bool straight = op.nu(1) == 0.0 && op.nu(2) == 0.0 && current.speed == 0.0;
   std::optional<Eigen::Matrix2d> eq21;
   std::optional<std::array<double, 2>> eq22;
@@ -92,8 +152,9 @@ void run(const LinearizeArgs& a) {
     out += fmt::format("  \"current\": {{\"speed\": {}, \"direction\": {}}},\n",
                        json_num(current.speed), json_num(current.direction));
     out += fmt::format("  \"equilibrium_checked\": {},\n", a.equilibrium ? "true" : "false");
-    out += fmt::format("  \"A\": {},\n  \"B\": {},\n  \"f0\": {},\n", matrix_json(lin.A),
-                       matrix_json(lin.B), vector_json(lin.f0));
+    out += fmt::format("  \"A\": {},\n  \"B\": {},\n  \"inputs\": {},\n  \"f0\": {},\n",
+                       matrix_json(lin.A), matrix_json(lin.B), names_json(vessel),
+                       vector_json(lin.f0));
     out += "  \"eigenvalues\": [";
     for (std::size_t i = 0; i < eig.size(); ++i)
       out += fmt::format("{}{{\"re\": {}, \"im\": {}}}", i ? ", " : "", json_num(eig[i].real()),
@@ -112,7 +173,9 @@ void run(const LinearizeArgs& a) {
                        num(current.direction));
     out += fmt::format("equilibrium checked: {}\n", a.equilibrium ? "yes" : "no (Taylor model)");
     out += "A = d nu_dot / d nu [1/s; rows u, v, r]:\n" + matrix_text(lin.A);
-    out += "B = d nu_dot / d force = M^-1:\n" + matrix_text(lin.B);
+    out += fmt::format("B = d nu_dot / d force = M^-1 [rows u, v, r; columns {}]:\n",
+                       vessel.input_names());
+    out += matrix_text(lin.B);
     out += "f0 = nu_dot at the point:\n" + matrix_text(lin.f0.transpose());
     out += "eigenvalues of A [1/s]:\n";
     for (const auto& l : eig) out += fmt::format("  {} {:+}i\n", num(l.real()), l.imag());
@@ -144,6 +207,9 @@ void register_linearize(CLI::App& app) {
                  "Require an equilibrium (|nu_dot| <= tolerance * scale), else exit 1");
   verb->add_option("--tolerance", args->tolerance,
                    "Relative equilibrium tolerance for --equilibrium (default 1e-8)");
+  add_input_option(*verb, args->inputs,
+                   "NAME=VALUE (repeatable): hold an input of a model with inputs beyond the "
+                   "force (e.g. delta, n) at VALUE in its straight trim at --u");
   verb->callback([args] { run(*args); });
 }
 

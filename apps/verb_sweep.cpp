@@ -12,6 +12,7 @@
 #include <memory>
 
 #include "cli_common.h"
+#include "model_options.h"
 #include "shipstab/analysis/sweep.h"
 
 namespace shipstab::cli {
@@ -104,11 +105,11 @@ void run(const SweepArgs& a) {
         "--param: each --param needs its own --from, --to and --n-param (got {} --param, {} "
         "--from, {} --to, {} --n-param)",
         a.params.size(), a.from.size(), a.to.size(), a.n_param.size()));
-  const VesselSpec spec = resolve_spec(a.vessel);
+  const std::unique_ptr<Model> model = resolve_model(a.vessel);  // any form; validated
   for (std::size_t i = 0; i < a.params.size(); ++i) {
     analysis::ParameterAxis ax;
     try {
-      ax.name = analysis::resolve_parameter_key(spec, a.params[i]);
+      ax.name = model->parameters().at(a.params[i]).key;
     } catch (const InvalidInput& e) {
       throw UsageError(fmt::format("--param: {}", e.what()));
     }
@@ -128,9 +129,6 @@ void run(const SweepArgs& a) {
   check_count(a.chunk, "--chunk", 1, 10'000'000);
   o.chunk_points = a.chunk;
   check_output_path(a.output.out);
-  {
-    const Vessel check(spec);  // fail on an invalid vessel before opening the output
-  }
 
   std::vector<std::string> keys;
   for (const auto& ax : o.parameters) keys.push_back(ax.name);
@@ -139,8 +137,10 @@ void run(const SweepArgs& a) {
   const std::size_t np = keys.size();
   const auto sub = o.subsystem;
   const auto summary = analysis::run_sweep(
-      spec, o, [&](const analysis::SweepChunk& c) { out.write(c.text); },
+      *model, o, [&](const analysis::SweepChunk& c) { out.write(c.text); },
       [np, sub](analysis::SweepChunk& c) { analysis::append_sweep_csv(c, np, sub, c.text); });
+  // A failed straight trim is a numerical failure: exit 1 and no output file (--out).
+  if (summary.failed_points > 0) throw NumericalFailure("sweep: " + summary.message);
   out.commit();
   if (!a.output.out.empty()) std::cerr << "shipstab sweep: " << summary.message << '\n';
 }
@@ -170,8 +170,8 @@ void register_sweep(CLI::App& app) {
                    "structural zeros listed, excluded from max_real)")
       ->transform(CLI::CheckedTransformer(subsystems, CLI::ignore_case));
   verb->add_option("--param", args->params,
-                   "Vessel parameter to sweep (repeat for a second one): a vessel-file key or "
-                   "an alias a11, a22, a33, L, xg");
+                   "Model parameter to sweep (repeat for a second one): any key of the "
+                   "vessel file's parameter table or an alias (a11, a22, a33, L, xg, ...)");
   verb->add_option("--from", args->from, "First value of each --param");
   verb->add_option("--to", args->to, "Last value of each --param, > --from");
   verb->add_option("--n-param", args->n_param, "Number of values of each --param, >= 2");

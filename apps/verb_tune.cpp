@@ -3,12 +3,14 @@
 // vessel file (--out) and prints a summary (text or --json). Thin: parse, analysis::tune, format.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <numbers>
 #include <optional>
 
 #include "cli_common.h"
+#include "model_options.h"
 #include "shipstab/analysis/tune.h"
 #include "shipstab/vessel_io.h"
 
@@ -132,6 +134,35 @@ std::string history_csv(const analysis::TuneResult& r) {
   return s;
 }
 
+// The tuned vessel file: the tuned model's to_toml(), its source noting the tuning.
+void write_tuned(const analysis::TuneResult& result, const std::string& path) {
+  std::string what;
+  for (const auto& t : result.targets)
+    what += fmt::format("{}{} = {}", what.empty() ? "" : ", ", t.name, num(t.target));
+  std::string keys;
+  for (const auto& p : result.parameters) keys += (keys.empty() ? "" : ", ") + p.key;
+  const bool added_mass_only =
+      std::all_of(result.parameters.begin(), result.parameters.end(),
+                  [](const auto& p) { return p.key.starts_with("added_mass."); });
+  const std::string note =
+      added_mass_only
+          ? fmt::format("; added mass tuned by 'shipstab tune' ({}) for {}", result.algorithm, what)
+          : fmt::format("; {} tuned by 'shipstab tune' ({}) for {}", keys, result.algorithm, what);
+  if (dynamic_cast<const Vessel*>(result.model.get())) {
+    VesselSpec tuned = result.spec;
+    tuned.source += note;
+    save_vessel(tuned, path);
+    return;
+  }
+  std::unique_ptr<Model> tuned;
+  try {
+    tuned = result.model->with_text("source", result.model->source() + note);
+  } catch (const InvalidInput&) {
+    tuned = result.model->clone();  // a model without a textual source key
+  }
+  write_file_atomically(path, tuned->to_toml());
+}
+
 void run(const TuneArgs& a) {
   using namespace analysis;
   // Flags first (exit 2), before any work.
@@ -219,17 +250,18 @@ void run(const TuneArgs& a) {
   }
   if (!a.xtol.empty()) options.x_tol_rel = positive_number(a.xtol, "--xtol");
 
-  const VesselSpec spec = resolve_spec(a.vessel);  // file/--set errors: exit 1
+  const std::unique_ptr<Model> model = resolve_model(a.vessel);  // file/--set errors: exit 1
+  const ParameterTable& table = model->parameters();
   std::vector<FreeParameter> free;
   for (const auto& name : a.free) {
     std::string key;
     try {
-      key = resolve_added_mass_key(spec, name);
+      key = table.at(name).key;
     } catch (const InvalidInput& e) {
       throw UsageError(fmt::format("--free '{}': {}", name, e.what()));
     }
     for (const auto& f : free)
-      if (resolve_added_mass_key(spec, f.name) == key)
+      if (table.at(f.name).key == key)
         throw UsageError(fmt::format("--free '{}': parameter {} given twice", name, key));
     free.push_back(FreeParameter{name});
   }
@@ -237,13 +269,13 @@ void run(const TuneArgs& a) {
     const Bound b = parse_bound(text);
     std::string key;
     try {
-      key = resolve_added_mass_key(spec, b.name);
+      key = table.at(b.name).key;
     } catch (const InvalidInput& e) {
       throw UsageError(fmt::format("--bounds '{}': {}", text, e.what()));
     }
     bool found = false;
     for (auto& f : free) {
-      if (resolve_added_mass_key(spec, f.name) != key) continue;
+      if (table.at(f.name).key != key) continue;
       f.lower = b.lo;
       f.upper = b.hi;
       found = true;
@@ -252,18 +284,10 @@ void run(const TuneArgs& a) {
       throw UsageError(fmt::format("--bounds '{}': '{}' is not a --free parameter", text, b.name));
   }
 
-  TuneResult result = tune(spec, free, targets, options);
+  TuneResult result = tune(*model, free, targets, options);
 
   const bool write = result.usable();
-  if (write) {
-    VesselSpec tuned = result.spec;
-    std::string what;
-    for (const auto& t : result.targets)
-      what += fmt::format("{}{} = {}", what.empty() ? "" : ", ", t.name, num(t.target));
-    tuned.source +=
-        fmt::format("; added mass tuned by 'shipstab tune' ({}) for {}", result.algorithm, what);
-    save_vessel(tuned, a.output.out);
-  }
+  if (write) write_tuned(result, a.output.out);
   if (!a.history.empty()) write_file_atomically(a.history, history_csv(result));
   OutputOptions stdout_only;
   write_output(stdout_only, a.output.json ? json_summary(result, a.output.out, write)
@@ -292,9 +316,9 @@ void register_tune(CLI::App& app) {
   verb->add_option("--out", args->output.out, "Tuned vessel file to write (TOML), required");
   verb->add_flag("--json", args->output.json, "Print the summary as JSON");
   verb->add_option("--free", args->free,
-                   "Free parameter (repeatable): a11, a22, a33 (ratios on the idealized ship, "
-                   "absolute on a general vessel), a12, a13, a23 (general vessel), or a full "
-                   "added_mass.* key")
+                   "Free parameter (repeatable): any key of the vessel file's parameter table or "
+                   "an alias, e.g. a11, a22, a33 (ratios on the idealized ship, absolute on a "
+                   "general vessel), a12, a13, a23 (general vessel), damping.cdy")
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   verb->add_option("--target-critical-speed", args->target_critical_speed,
                    "Target critical speed u_crit [m/s], in (0.01, 20)");
@@ -314,7 +338,8 @@ void register_tune(CLI::App& app) {
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   verb->add_option("--bounds", args->bounds,
                    "Bounds NAME=LO:HI of a free parameter (repeatable), LO < HI, in the key's "
-                   "unit; default [0, 2] for ratios, [0, 2 m] or [0, 2 I_z] absolute")
+                   "unit; default [0, 2] for added-mass ratios, [0, 2 m] or [0, 2 I_z] absolute, "
+                   "the parameter table's bounds otherwise ([0, 2 value] by default)")
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   verb->add_option("--algorithm", args->algorithm,
                    "NLopt algorithm: " + analysis::tune_algorithm_names() +

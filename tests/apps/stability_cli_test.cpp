@@ -189,3 +189,32 @@ TEST(StabilityCli, LinearizeEq21AndEquilibrium) {
 }
 
 }  // namespace
+
+// Model loading by resolve_model: linearize names B's columns (the matrix vessel's inputs are the
+// generalized force), and the sweep and critical speed accept any key of the parameter table.
+TEST(StabilityCli, LinearizeNamesTheInputsOfB) {
+  const CliRun r = run("linearize --u 4");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("columns F_u, F_v, F_r"), std::string::npos) << r.out;
+  const CliRun j = run("linearize --u 4 --json");
+  ASSERT_EQ(j.code, 0) << j.err;
+  EXPECT_NE(j.out.find("\"inputs\": [\"F_u\", \"F_v\", \"F_r\"]"), std::string::npos) << j.out;
+  const CliRun bad = run("linearize --u 4 --input delta=0.1");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--input"), std::string::npos) << bad.err;
+}
+
+TEST(StabilityCli, SweepOverADampingKeyAndCriticalSpeedWithSet) {
+  // u_crit ∝ C_dy (d22, d33 ∝ C_dy, eq. 10–12 and 24): C_dy = 0.5 halves it.
+  const CliRun cs = run("critical-speed --set damping.cdy=0.5 --json");
+  ASSERT_EQ(cs.code, 0) << cs.err;
+  EXPECT_NEAR(json_number(cs.out, "u_crit"), 0.5 * 4.558259447465521, 1e-9);
+  const CliRun sw =
+      run("sweep --u-min 1 --u-max 4 --n 4 --param damping.cdy --from 0.5 --to 1 --n-param 2");
+  ASSERT_EQ(sw.code, 0) << sw.err;
+  const auto rows = lines(sw.out);
+  ASSERT_EQ(rows.size(), 9u);
+  EXPECT_EQ(rows[0].rfind("u0,damping.cdy,max_real,stability,", 0), 0u) << rows[0];
+  EXPECT_NE(rows[4].find(",unstable,"), std::string::npos) << rows[4];  // u0 = 4 > 2.28 m/s
+  EXPECT_NE(rows[8].find(",stable,"), std::string::npos) << rows[8];    // u0 = 4 < 4.56 m/s
+}

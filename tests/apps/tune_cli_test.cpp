@@ -149,5 +149,24 @@ TEST_F(TuneCli, HelpListsTheFlags) {
     EXPECT_NE(r.out.find(flag), std::string::npos) << flag;
 }
 
+// Any key of the parameter table: d22 and d33 are both ∝ C_dy (eq. 10–12), so eq. (24) gives
+// u_crit ∝ C_dy and C_dy = 3 / 4.558259447465521 for u_crit = 3 m/s; default bounds [0, 2].
+TEST_F(TuneCli, FreeDampingCdyReachesTheTargetCriticalSpeed) {
+  const CliRun r = run("--target-critical-speed 3 --free damping.cdy --out cdy.toml --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "targets met");
+  EXPECT_EQ(j["parameters"][0]["key"], "damping.cdy");
+  const VesselSpec spec = load_vessel(dir_ / "cdy.toml");
+  const double cdy = get_parameter(spec, "damping.cdy");
+  EXPECT_NEAR(cdy, 3.0 / 4.558259447465521, 1e-8);
+  EXPECT_NEAR(*analysis::critical_speed_closed_form(Vessel(spec)), 3.0, 1e-8);
+  // --bounds overrides the table's default: an interval without the answer is not reachable.
+  const CliRun b =
+      run("--target-critical-speed 3 --free damping.cdy --bounds damping.cdy=0.8:1.5 --out b.toml");
+  EXPECT_EQ(b.code, 1);
+  EXPECT_FALSE(fs::exists(dir_ / "b.toml"));
+}
+
 }  // namespace
 }  // namespace shipstab
