@@ -33,6 +33,31 @@ void BM_Jacobian(benchmark::State& state) {
 }
 BENCHMARK(BM_Jacobian);
 
+// The same ∂ν̇/∂ν by AutoDiff of the vessel's templated force (Model's generic composition):
+//   ∂ν̇/∂ν = M⁻¹ (∂τ/∂ν + ∂τ/∂ν_r + M_A w e_rᵀ),  ν_r = ν − ν_c(ψ), w = ∂ν_c/∂ψ.
+// Issue 10: ≤ 2× BM_Jacobian, no heap allocation.
+void BM_JacobianAutoDiff(benchmark::State& state) {
+  const Vessel vessel;
+  const Current current{0.1, 0.785};
+  const double psi = 0.3;
+  Vec3 nu(4.5, -0.1, 0.01);
+  const InputVec input = vessel.default_input();
+  const std::size_t before = bench::allocations();
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(nu);
+    const Vec3 nu_r = nu - current_velocity(current, psi);
+    const ForceJacobians j = vessel.autodiff_force_jacobians(nu, nu_r, input);
+    Mat3 rhs = j.d_nu + j.d_nu_r;
+    rhs.col(2) += vessel.current_inertia() * current_acceleration(current, psi, 1.0);
+    Mat3 a = vessel.mass_matrix_inverse() * rhs;
+    benchmark::DoNotOptimize(a);
+  }
+  const std::size_t allocs = bench::allocations() - before;
+  state.counters["heap_allocs"] = static_cast<double>(allocs);
+  if (allocs != 0) state.SkipWithError("AutoDiff Jacobian allocated on the heap");
+}
+BENCHMARK(BM_JacobianAutoDiff);
+
 // A sweep over u0 of n points on `threads` threads, delivered to a sink that only counts.
 void run_speed_sweep(benchmark::State& state, Subsystem subsystem, unsigned threads) {
   const VesselSpec spec = samples::idealized_ship();
