@@ -1,9 +1,11 @@
-// Eigenvalue sweeps about straight motion nu = (u0, 0, 0), no current: over a grid of u0, and
-// over up to two named vessel parameters at once (a stability map, e.g. u0 × a22 ratio).
+// Eigenvalue sweeps about straight motion at u0 (the model's straight trim, stability.h; for the
+// matrix vessel nu = (u0, 0, 0)), no current: over a grid of u0, and over up to two named model
+// parameters at once (a stability map, e.g. u0 × a22 ratio). Any model; the matrix vessel takes
+// a devirtualized, allocation-free path with exactly the numbers of its analytic Jacobian.
 //
 // Grid order (the flattened index): the parameter axes are outer, u0 is innermost,
 //   index = ((i_p1 · n_p2) + i_p2) · n_u + i_u,
-// so each parameter value's points are contiguous and its Vessel is built once per chunk.
+// so each parameter value's points are contiguous and its model is built once per chunk.
 // Every point is computed independently, so a threaded run gives exactly the serial result,
 // and a shard K/N (a contiguous block of the flattened index) gives exactly its slice of it.
 #pragma once
