@@ -183,6 +183,11 @@ template std::array<std::complex<double>, 4> sorted_eigenvalues_fixed<4>(const E
 template std::array<std::complex<double>, 6> sorted_eigenvalues_fixed<6>(const Mat6&);
 
 std::optional<Mat3> straight_velocity_jacobian(const Model& model, double u0, std::string* why) {
+  if (const auto* vessel = dynamic_cast<const Vessel*>(&model)) {
+    // The matrix vessel's closed-form straight trim is ν = (u0, 0, 0) and its Jacobian does not
+    // depend on the force that holds it: the analytic Jacobian at once (no force computed).
+    return shipstab::velocity_jacobian(*vessel, Current{}, 0.0, Vec3(u0, 0.0, 0.0));
+  }
   std::unique_ptr<Model> scaled;
   Vec3 nu;
   InputVec input;
