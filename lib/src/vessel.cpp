@@ -489,11 +489,17 @@ ForceJacobians Vessel::force_jacobians(const Vec3& nu, const Vec3& nu_r, const I
 
 ForceJacobians Vessel::autodiff_force_jacobians(const Vec3& nu, const Vec3& nu_r,
                                                 const InputVec& input) const {
-  return shipstab::autodiff_force_jacobians<3>(
-      [this](const auto& a, const auto& b, const auto& f, int) {
-        return vessel_force_t(*this, a, b, f);
+  // τ = F − (terms in ν, ν_r): ∂τ/∂F = I exactly, so AutoDiff runs over the 6 velocities only
+  // (6 instead of 9 derivatives per scalar, ~1.5× faster) with the force as a constant.
+  ForceJacobians j = shipstab::autodiff_force_jacobians<0>(
+      [this](const auto& a, const auto& b, const auto& /*no inputs*/, int) {
+        using T = typename std::decay_t<decltype(a)>::Scalar;
+        return vessel_force_t(*this, a, b, Eigen::Matrix<T, 3, 1>::Zero().eval());
       },
       nu, nu_r, input, +1);
+  j.d_input.setZero(3, input.size());
+  j.d_input.rightCols<3>().setIdentity();
+  return j;
 }
 
 Vec3 Vessel::acceleration(const Current& current, double psi, const Vec3& nu,
