@@ -134,6 +134,19 @@ std::string history_csv(const analysis::TuneResult& r) {
   return s;
 }
 
+// An added-mass coupling (a12, a13, a23) on the idealized ship: the old, more helpful message
+// ("the idealized ship has no added-mass coupling terms (use a general vessel file) ...").
+std::string coupling_hint(const Model& model, const std::string& name, const InvalidInput& e) {
+  const auto* vessel = dynamic_cast<const Vessel*>(&model);
+  if (!vessel || (name != "a12" && name != "a13" && name != "a23")) return e.what();
+  try {
+    (void)analysis::resolve_added_mass_key(vessel->spec(), name);
+  } catch (const InvalidInput& coupling) {
+    return coupling.what();
+  }
+  return e.what();
+}
+
 // The tuned vessel file: the tuned model's to_toml(), its source noting the tuning.
 void write_tuned(const analysis::TuneResult& result, const std::string& path) {
   std::string what;
@@ -258,7 +271,7 @@ void run(const TuneArgs& a) {
     try {
       key = table.at(name).key;
     } catch (const InvalidInput& e) {
-      throw UsageError(fmt::format("--free '{}': {}", name, e.what()));
+      throw UsageError(fmt::format("--free '{}': {}", name, coupling_hint(*model, name, e)));
     }
     for (const auto& f : free)
       if (table.at(f.name).key == key)
