@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "cli_common.h"
+#include "model_options.h"
 #include "shipstab/analysis/stability.h"
 
 namespace shipstab::cli {
@@ -38,7 +39,7 @@ analysis::CriticalSpeedOptions validate(const CriticalSpeedArgs& a) {
 // "Stable throughout" needs max Re(lambda) < -tolerance at every grid speed; a vessel whose
 // largest real part is 0 within the tolerance somewhere (e.g. zero damping: a double eigenvalue
 // 0) is marginal, its own answer. Returns the first marginal speed.
-std::optional<double> first_marginal_speed(const Vessel& vessel,
+std::optional<double> first_marginal_speed(const Model& vessel,
                                            const analysis::CriticalSpeedOptions& o) {
   for (int i = 0; i <= o.n_bracket; ++i) {
     const double u = i == o.n_bracket ? o.u_max : o.u_min + (o.u_max - o.u_min) * i / o.n_bracket;
@@ -105,8 +106,10 @@ std::string answer_text(const Answer& a, const analysis::CriticalSpeedOptions& o
         "{} m/s), not stable throughout the range [{}, {}] m/s\n",
         num(*a.marginal_at), num(o.u_min), num(o.u_max));
   } else {
-    out += fmt::format("numerical u_crit:      none: {} throughout the range [{}, {}] m/s\n",
-                       a.range, num(o.u_min), num(o.u_max));
+    out += a.range.ends_with("every speed")
+               ? fmt::format("numerical u_crit:      none: {} (speed-scaled model)\n", a.range)
+               : fmt::format("numerical u_crit:      none: {} throughout the range [{}, {}] m/s\n",
+                             a.range, num(o.u_min), num(o.u_max));
   }
   out += fmt::format("iterations:            {} ({} eigenvalue evaluations)\n", r.iterations,
                      r.evaluations);
@@ -121,25 +124,27 @@ std::string answer_text(const Answer& a, const analysis::CriticalSpeedOptions& o
 
 void run(const CriticalSpeedArgs& args) {
   const analysis::CriticalSpeedOptions o = validate(args);
-  const Vessel vessel(resolve_spec(args.vessel));
+  const std::unique_ptr<Model> model = resolve_model(args.vessel);  // any form
+  const auto* vessel = dynamic_cast<const Vessel*>(model.get());
   Answer a;
-  a.r = analysis::critical_speed(vessel, o);
+  a.r = analysis::critical_speed(*model, o);
   const auto& r = a.r;
   a.message = r.message;
   if (r.status == analysis::SolverStatus::kNotConverged ||
       r.status == analysis::SolverStatus::kInvalid)
     throw NumericalFailure("critical speed did not converge: " + r.message);
   if (!r.closed_form) {
-    a.closed_reason = o.subsystem != analysis::Subsystem::kSwayYaw
-                          ? "eq. (24) is for the sway-yaw subsystem"
-                          : (analysis::sway_yaw_matrix_closed_form(vessel, 1.0)
-                                 ? "a22 <= a11: stable at every speed"
-                                 : "vessel has couplings or isotropic sway drag");
+    a.closed_reason =
+        o.subsystem != analysis::Subsystem::kSwayYaw ? "eq. (24) is for the sway-yaw subsystem"
+        : !vessel ? fmt::format("eq. (24) is for the matrix vessel, not a {} model", model->form())
+                  : (analysis::sway_yaw_matrix_closed_form(*vessel, 1.0)
+                         ? "a22 <= a11: stable at every speed"
+                         : "vessel has couplings or isotropic sway drag");
   }
   if (r.u_crit) {
     a.range = "crossing";
   } else if (r.kind == analysis::CrossingKind::kNone) {
-    a.marginal_at = first_marginal_speed(vessel, o);
+    a.marginal_at = first_marginal_speed(*model, o);
     a.range = a.marginal_at ? "marginal" : "stable";
     if (a.marginal_at) {
       // The root finder saw no sign change, but "stable" needs max Re(lambda) < -tolerance.
@@ -147,14 +152,18 @@ void run(const CriticalSpeedArgs& args) {
           "marginal: max Re(lambda) is 0 within the tolerance at u = {} m/s (no sign change in "
           "[{}, {}] m/s), not stable throughout",
           num(*a.marginal_at), num(o.u_min), num(o.u_max));
-      if (!r.closed_form && o.subsystem == analysis::Subsystem::kSwayYaw &&
-          analysis::sway_yaw_matrix_closed_form(vessel, 1.0))
+      if (!r.closed_form && o.subsystem == analysis::Subsystem::kSwayYaw && vessel &&
+          analysis::sway_yaw_matrix_closed_form(*vessel, 1.0))
         a.closed_reason = "a22 <= a11: no sign change of max Re(lambda)";
     }
+  } else if (r.kind == analysis::CrossingKind::kStableAtEverySpeed) {
+    a.range = "stable at every speed";  // a speed-scaled (derivative) model
+  } else if (r.kind == analysis::CrossingKind::kUnstableAtEverySpeed) {
+    a.range = "unstable at every speed";
   } else {
     a.range = "unstable";
   }
-  if (r.usable()) a.sens = analysis::critical_speed_sensitivities(vessel, o);
+  if (r.usable()) a.sens = analysis::critical_speed_sensitivities(*model, o);
   const Json j = answer_json(a, o);
   require_finite(j, "critical-speed");
   write_output(args.output, args.output.json ? json_text(j) : answer_text(a, o));

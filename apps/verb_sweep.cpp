@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "cli_common.h"
+#include "model_options.h"
 #include "shipstab/analysis/sweep.h"
 
 namespace shipstab::cli {
@@ -39,7 +40,7 @@ std::pair<long, long> parse_shard(const std::string& text) {
 }
 
 // Every flag, first error first (UsageError naming it), before any work or output.
-analysis::SweepOptions validate(const SweepArgs& a, const VesselSpec& spec) {
+analysis::SweepOptions validate(const SweepArgs& a, const Model& model) {
   analysis::SweepOptions o;
   o.u_min = parse_quantity(a.u_min, "--u-min", bounds::kSpeed);
   o.u_max = parse_quantity(a.u_max, "--u-max", bounds::kSpeed);
@@ -57,7 +58,7 @@ analysis::SweepOptions validate(const SweepArgs& a, const VesselSpec& spec) {
   for (std::size_t i = 0; i < a.params.size(); ++i) {
     analysis::ParameterAxis ax;
     try {
-      ax.name = analysis::resolve_parameter_key(spec, a.params[i]);
+      ax.name = model.parameters().at(a.params[i], "--param").key;
     } catch (const InvalidInput& e) {
       throw UsageError(fmt::format("--param: {}", e.what()));
     }
@@ -100,11 +101,8 @@ void check_chunk(const analysis::SweepChunk& c, int n_eigen) {
 }
 
 void run(const SweepArgs& a) {
-  const VesselSpec spec = resolve_spec(a.vessel);
-  const analysis::SweepOptions o = validate(a, spec);
-  {
-    const Vessel check(spec);  // fail on an invalid vessel before opening the output
-  }
+  const std::unique_ptr<Model> model = resolve_model(a.vessel);  // any form; validated
+  const analysis::SweepOptions o = validate(a, *model);
   std::vector<std::string> keys;
   for (const auto& ax : o.parameters) keys.push_back(ax.name);
   OutputStream out(a.output.target());
@@ -114,12 +112,14 @@ void run(const SweepArgs& a) {
   const auto sub = o.subsystem;
   const int n_eigen = analysis::eigenvalue_count(sub);
   const auto summary = analysis::run_sweep(
-      spec, o,
+      *model, o,
       [&](const analysis::SweepChunk& c) {
         check_chunk(c, n_eigen);
         out.write(c.text);
       },
       [np, sub](analysis::SweepChunk& c) { analysis::append_sweep_csv(c, np, sub, c.text); });
+  // A failed straight trim is a numerical failure: exit 1 and no output file (--out).
+  if (summary.failed_points > 0) throw NumericalFailure("sweep: " + summary.message);
   out.commit();
   if (!a.output.out.empty()) write_stderr("shipstab sweep: " + summary.message + "\n");
 }
@@ -149,8 +149,8 @@ void register_sweep(CLI::App& app) {
                    "structural zeros listed, excluded from max_real)")
       ->transform(CLI::CheckedTransformer(subsystems, CLI::ignore_case));
   verb->add_option("--param", args->params,
-                   "Vessel parameter to sweep (repeat for a second one): a vessel-file key or "
-                   "an alias a11, a22, a33, L, xg");
+                   "Model parameter to sweep (repeat for a second one): any key of the "
+                   "vessel file's parameter table or an alias (a11, a22, a33, L, xg, ...)");
   verb->add_option("--from", args->from, "First value of each --param");
   verb->add_option("--to", args->to, "Last value of each --param, > --from");
   verb->add_option("--n-param", args->n_param, "Number of values of each --param, >= 2");

@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "cli_common.h"
+#include "model_options.h"
 #include "shipstab/analysis/tune.h"
 #include "shipstab/vessel_io.h"
 
@@ -245,17 +246,30 @@ TuneRequest validate(const TuneArgs& a) {
   return q;
 }
 
-// --free and --bounds resolved against the vessel (aliases a11, a22, ...).
-std::vector<analysis::FreeParameter> free_parameters(const TuneArgs& a, const VesselSpec& spec) {
-  using analysis::resolve_added_mass_key;
+// An added-mass coupling (a12, a13, a23) on the idealized ship: the more helpful message
+// ("the idealized ship has no added-mass coupling terms (use a general vessel file) ...").
+std::string coupling_hint(const Model& model, const std::string& name, const InvalidInput& e) {
+  const auto* vessel = dynamic_cast<const Vessel*>(&model);
+  if (!vessel || (name != "a12" && name != "a13" && name != "a23")) return e.what();
+  try {
+    (void)analysis::resolve_added_mass_key(vessel->spec(), name);
+  } catch (const InvalidInput& coupling) {
+    return coupling.what();
+  }
+  return e.what();
+}
+
+// --free and --bounds resolved against the model's parameter table (aliases a11, a22, ...).
+std::vector<analysis::FreeParameter> free_parameters(const TuneArgs& a, const Model& model) {
+  const ParameterTable& table = model.parameters();
   std::vector<analysis::FreeParameter> free;
   std::vector<std::string> keys;
   for (const auto& name : a.free) {
     std::string key;
     try {
-      key = resolve_added_mass_key(spec, name);
+      key = table.at(name).key;
     } catch (const InvalidInput& e) {
-      throw UsageError(fmt::format("--free '{}': {}", name, e.what()));
+      throw UsageError(fmt::format("--free '{}': {}", name, coupling_hint(model, name, e)));
     }
     if (std::find(keys.begin(), keys.end(), key) != keys.end())
       throw UsageError(fmt::format("--free '{}': parameter {} given twice", name, key));
@@ -266,7 +280,7 @@ std::vector<analysis::FreeParameter> free_parameters(const TuneArgs& a, const Ve
     const Bound b = parse_bound(text);
     std::string key;
     try {
-      key = resolve_added_mass_key(spec, b.name);
+      key = table.at(b.name).key;
     } catch (const InvalidInput& e) {
       throw UsageError(fmt::format("--bounds '{}': {}", text, e.what()));
     }
@@ -280,19 +294,39 @@ std::vector<analysis::FreeParameter> free_parameters(const TuneArgs& a, const Ve
   return free;
 }
 
+// The tuned vessel file: the tuned model's to_toml(), its source noting the tuning.
+std::string tuned_toml(const analysis::TuneResult& result) {
+  std::string what;
+  for (const auto& t : result.targets)
+    what += fmt::format("{}{} = {}", what.empty() ? "" : ", ", t.name, num(t.target));
+  std::string keys;
+  for (const auto& p : result.parameters) keys += (keys.empty() ? "" : ", ") + p.key;
+  const bool added_mass_only =
+      std::all_of(result.parameters.begin(), result.parameters.end(),
+                  [](const auto& p) { return p.key.starts_with("added_mass."); });
+  const std::string note =
+      added_mass_only
+          ? fmt::format("; added mass tuned by 'shipstab tune' ({}) for {}", result.algorithm, what)
+          : fmt::format("; {} tuned by 'shipstab tune' ({}) for {}", keys, result.algorithm, what);
+  if (dynamic_cast<const Vessel*>(result.model.get())) {
+    VesselSpec tuned = result.spec;
+    tuned.source += note;
+    return vessel_to_toml(tuned);
+  }
+  try {
+    return result.model->with_text("source", result.model->source() + note)->to_toml();
+  } catch (const InvalidInput&) {
+    return result.model->to_toml();  // a model without a textual source key
+  }
+}
+
 // The tuned vessel (only when usable) and the history, both committed together.
 void write_files(const TuneArgs& a, const analysis::TuneResult& result, bool write) {
   OutputStream vessel_out(OutputTarget(a.output.out, "--out"));
   OutputStream history_out(OutputTarget(a.history, "--history"));
   if (write) {
-    VesselSpec tuned = result.spec;
-    std::string what;
-    for (const auto& t : result.targets)
-      what += fmt::format("{}{} = {}", what.empty() ? "" : ", ", t.name, num(t.target));
-    tuned.source +=
-        fmt::format("; added mass tuned by 'shipstab tune' ({}) for {}", result.algorithm, what);
     vessel_out.open();
-    vessel_out.write(vessel_to_toml(tuned));
+    vessel_out.write(tuned_toml(result));
   }
   if (!a.history.empty()) {
     history_out.open();
@@ -305,9 +339,9 @@ void write_files(const TuneArgs& a, const analysis::TuneResult& result, bool wri
 void run(const TuneArgs& a) {
   using namespace analysis;
   const TuneRequest q = validate(a);
-  const VesselSpec spec = resolve_spec(a.vessel);  // file/--set errors: exit 1
-  const std::vector<FreeParameter> free = free_parameters(a, spec);
-  const TuneResult result = tune(spec, free, q.targets, q.options);
+  const std::unique_ptr<Model> model = resolve_model(a.vessel);  // file/--set errors: exit 1
+  const std::vector<FreeParameter> free = free_parameters(a, *model);
+  const TuneResult result = tune(*model, free, q.targets, q.options);
   const bool write = result.usable();
   const Json summary = json_summary(result, a.output.out, write);
   if (write) {
@@ -340,9 +374,9 @@ void register_tune(CLI::App& app) {
   add_file_option(*verb, "--out", args->output.out, "Tuned vessel file to write (TOML), required");
   verb->add_flag("--json", args->output.json, "Print the summary as JSON");
   verb->add_option("--free", args->free,
-                   "Free parameter (repeatable): a11, a22, a33 (ratios on the idealized ship, "
-                   "absolute on a general vessel), a12, a13, a23 (general vessel), or a full "
-                   "added_mass.* key")
+                   "Free parameter (repeatable): any key of the vessel file's parameter table or "
+                   "an alias, e.g. a11, a22, a33 (ratios on the idealized ship, absolute on a "
+                   "general vessel), a12, a13, a23 (general vessel), damping.cdy")
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   verb->add_option("--target-critical-speed", args->target_critical_speed,
                    "Target critical speed u_crit [m/s], in (0.01, 20)");
@@ -362,7 +396,8 @@ void register_tune(CLI::App& app) {
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   verb->add_option("--bounds", args->bounds,
                    "Bounds NAME=LO:HI of a free parameter (repeatable), LO < HI, in the key's "
-                   "unit; default [0, 2] for ratios, [0, 2 m] or [0, 2 I_z] absolute")
+                   "unit; default [0, 2] for added-mass ratios, [0, 2 m] or [0, 2 I_z] absolute, "
+                   "the parameter table's bounds otherwise ([0, 2 value] by default)")
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   verb->add_option("--algorithm", args->algorithm,
                    "NLopt algorithm: " + analysis::tune_algorithm_names() +
