@@ -27,17 +27,15 @@ nlohmann::ordered_json number(double x) {
 }
 
 void run(const NomotoArgs& a) {
-  const std::optional<double> u_flag =
-      a.u.empty() ? std::nullopt
-                  : std::optional<double>(parse_quantity(a.u, "--u", bounds::kPositiveSpeed));
+  const double u_flag = a.u.empty() ? 0.0 : parse_quantity(a.u, "--u", bounds::kPositiveSpeed);
   a.output.target().check(input_files(a.vessel));
   const std::unique_ptr<Model> model = resolve_model(a.vessel);
   if (!model->find_input("delta"))
     throw InvalidInput(fmt::format("nomoto: the {} model '{}' has no rudder (inputs: {})",
                                    model->form(), model->name(), model->input_names()));
   double u = 0.0;
-  if (u_flag) {
-    u = *u_flag;
+  if (!a.u.empty()) {
+    u = u_flag;
   } else if (model->parameters().find("design_speed")) {
     u = model->get("design_speed");
   } else {

@@ -199,7 +199,9 @@ TEST(StabilityCli, LinearizeNamesTheInputsOfB) {
   EXPECT_NE(r.out.find("columns F_u, F_v, F_r"), std::string::npos) << r.out;
   const CliRun j = run("linearize --u 4 --json");
   ASSERT_EQ(j.code, 0) << j.err;
-  EXPECT_NE(j.out.find("\"inputs\": [\"F_u\", \"F_v\", \"F_r\"]"), std::string::npos) << j.out;
+  const auto doc = nlohmann::json::parse(j.out);
+  EXPECT_EQ(doc["inputs"], nlohmann::json::array({"F_u", "F_v", "F_r"})) << j.out;
+  EXPECT_EQ(doc["B"].size(), 3u);
   const CliRun bad = run("linearize --u 4 --input delta=0.1");
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("--input"), std::string::npos) << bad.err;
