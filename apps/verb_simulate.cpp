@@ -4,9 +4,11 @@
 #include <cmath>
 #include <filesystem>
 #include <memory>
+#include <numbers>
 #include <optional>
 
 #include "cli_common.h"
+#include "model_options.h"
 #include "shipstab/analysis/stability.h"
 #include "shipstab/scenario.h"
 #include "shipstab/vessel_io.h"
@@ -22,6 +24,7 @@ struct SimulateOptions {
   std::string pose, velocity, force, current;
   std::string integrator;
   std::string duration{}, dt{}, output_interval{}, abs_tol{}, rel_tol{}, max_steps{};
+  std::string rudder_deg{}, n{};
   CLI::App* verb{nullptr};
   bool given(const char* flag) const { return verb->count(flag) > 0; }
 };
@@ -34,6 +37,7 @@ struct SimulateFlags {
   std::optional<double> duration, dt, output_interval, abs_tol, rel_tol;
   std::optional<long> max_steps;
   std::optional<Integrator> integrator;
+  std::optional<double> rudder, n;  ///< constant commands: rudder angle [rad], propeller [1/s]
 };
 
 SimulateFlags validate(const SimulateOptions& o) {
@@ -56,6 +60,10 @@ SimulateFlags validate(const SimulateOptions& o) {
     f.max_steps = parse_count(o.max_steps, "--max-steps", 1, caps::kMaxSteps);
   if (o.given("--integrator"))
     f.integrator = o.integrator == "rk4" ? Integrator::kRk4 : Integrator::kAdaptive;
+  if (o.given("--rudder-deg"))
+    f.rudder = parse_quantity(o.rudder_deg, "--rudder-deg", Bounds{-90.0, 90.0, "deg"}) *
+               std::numbers::pi / 180.0;
+  if (o.given("--n")) f.n = parse_quantity(o.n, "--n", Bounds{-1e3, 1e3, "1/s"});
   return f;
 }
 
@@ -71,6 +79,8 @@ void apply_flags(const SimulateOptions& o, const SimulateFlags& f, Scenario& sce
     scenario.input.force.steps.clear();
   }
   if (f.current) scenario.input.current = *f.current;
+  if (f.rudder) scenario.input.rudder = InputSchedule{*f.rudder, {}};
+  if (f.n) scenario.input.propeller = InputSchedule{*f.n, {}};
   auto& so = scenario.options;
   if (f.duration) so.duration = *f.duration;
   if (f.dt) so.dt = *f.dt;
@@ -108,44 +118,59 @@ std::string optional_num(const std::optional<double>& v) {
 
 // The trajectory CSV: t,x,y,psi,u,v,r first (DESIGN.md), then derived columns. An empty field
 // means "undefined" (χ, β at U = 0; β_r at U_r = 0; x_p, x_pr at r = 0), never a made-up number.
-std::string trajectory_csv(const SimulationResult& result, const Current& current) {
-  std::string out = "t,x,y,psi,u,v,r,U,chi,beta,u_r,v_r,beta_r,U_r,x_p,x_pr,F_u,F_v,F_r\n";
+// A model with a rudder adds delta_cmd,delta [rad] (commanded, actual); with a propeller
+// n_cmd,n [1/s].
+std::string trajectory_csv(const SimulationResult& result, const Current& current,
+                           const Model& model) {
+  const bool rudder = model.rudder().has_value(), propeller = model.propeller().has_value();
+  std::string out = "t,x,y,psi,u,v,r,U,chi,beta,u_r,v_r,beta_r,U_r,x_p,x_pr,F_u,F_v,F_r";
+  out += std::string(rudder ? ",delta_cmd,delta" : "") + (propeller ? ",n_cmd,n" : "") + "\n";
   out.reserve(out.size() + result.samples.size() * 200);
   for (const Sample& s : result.samples) {
     const Vec3 nu_r = s.nu - current_velocity(current, s.p(2));
     fmt::format_to(std::back_inserter(out),
-                   "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", num(s.t),
+                   "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", num(s.t),
                    num(s.p(0)), num(s.p(1)), num(s.p(2)), num(s.nu(0)), num(s.nu(1)), num(s.nu(2)),
                    num(speed(s.nu)), optional_num(course_angle(s.p(2), s.nu)),
                    optional_num(drift_angle(s.nu)), num(nu_r(0)), num(nu_r(1)),
                    optional_num(relative_drift_angle(nu_r)), num(relative_speed(nu_r)),
                    optional_num(pivot_point(s.nu)), optional_num(relative_pivot_point(nu_r)),
                    num(s.force(0)), num(s.force(1)), num(s.force(2)));
+    if (rudder) fmt::format_to(std::back_inserter(out), ",{},{}", num(s.delta_cmd), num(s.delta));
+    if (propeller) fmt::format_to(std::back_inserter(out), ",{},{}", num(s.n_cmd), num(s.n));
+    out += '\n';
   }
   return out;
 }
 
-Json summary_json(const SimulationResult& result, const Scenario& scenario, const Vessel& vessel) {
+// ½ νᵀ M_RB ν + ½ ν_rᵀ M_A ν_r for the matrix vessel; ½ ν_rᵀ M ν_r for another model.
+double final_kinetic_energy(const Model& model, const Current& current, const Sample& last) {
+  if (const auto* vessel = dynamic_cast<const Vessel*>(&model))
+    return kinetic_energy(*vessel, current, last.p(2), last.nu);
+  const Vec3 nu_r = last.nu - current_velocity(current, last.p(2));
+  return 0.5 * nu_r.dot(model.mass_matrix() * nu_r);
+}
+
+Json summary_json(const SimulationResult& result, const Scenario& scenario, const Model& model) {
   const Sample& last = result.samples.back();
   double max_abs_r = 0.0;
   for (const auto& s : result.samples) max_abs_r = std::max(max_abs_r, std::abs(s.nu(2)));
-  return Json{
-      {"status", to_string(result.status)},
-      {"integrator", to_string(scenario.options.integrator)},
-      {"samples", result.samples.size()},
-      {"steps", result.steps},
-      {"rejected_steps", result.rejected_steps},
-      {"final_time", result.final_time},
-      {"u0", scenario.input.nu0(0)},
-      {"final",
-       {{"x", last.p(0)},
-        {"y", last.p(1)},
-        {"psi", last.p(2)},
-        {"u", last.nu(0)},
-        {"v", last.nu(1)},
-        {"r", last.nu(2)}}},
-      {"max_abs_r", max_abs_r},
-      {"final_kinetic_energy", kinetic_energy(vessel, scenario.input.current, last.p(2), last.nu)}};
+  return Json{{"status", to_string(result.status)},
+              {"integrator", to_string(scenario.options.integrator)},
+              {"samples", result.samples.size()},
+              {"steps", result.steps},
+              {"rejected_steps", result.rejected_steps},
+              {"final_time", result.final_time},
+              {"u0", scenario.input.nu0(0)},
+              {"final",
+               {{"x", last.p(0)},
+                {"y", last.p(1)},
+                {"psi", last.p(2)},
+                {"u", last.nu(0)},
+                {"v", last.nu(1)},
+                {"r", last.nu(2)}}},
+              {"max_abs_r", max_abs_r},
+              {"final_kinetic_energy", final_kinetic_energy(model, scenario.input.current, last)}};
 }
 
 std::string summary_text(const Json& j) {
@@ -164,25 +189,68 @@ std::string summary_text(const Json& j) {
 }
 
 // The scenario (file or defaults) and the vessel: --vessel wins over the scenario's vessel.
-VesselSpec load_inputs(const SimulateOptions& o, Scenario& scenario) {
-  if (o.scenario.empty()) return resolve_spec(o.vessel);
+std::unique_ptr<Model> load_inputs(const SimulateOptions& o, Scenario& scenario) {
+  if (o.scenario.empty()) return resolve_model(o.vessel);
   scenario = load_scenario(o.scenario);
-  if (scenario.vessel_file.empty() || !o.vessel.file.empty()) return resolve_spec(o.vessel);
+  if (scenario.vessel_file.empty() || !o.vessel.file.empty()) return resolve_model(o.vessel);
   VesselOptions from_scenario = o.vessel;
   from_scenario.file = scenario.vessel_file;
-  return resolve_spec(from_scenario);
+  return resolve_model(from_scenario);
 }
 
-void prepare_initial_state(const Vessel& vessel, Scenario& scenario) {
+// Rudder and propeller commands need a model that has them, within its limits.
+void check_commands(const Model& model, const SimulationInput& input, const SimulateFlags& f,
+                    const std::string& scenario) {
+  const std::string rudder_origin = f.rudder || scenario.empty() ? "--rudder-deg" : scenario;
+  const std::string propeller_origin = f.n || scenario.empty() ? "--n" : scenario;
+  if (input.rudder) {
+    const auto rudder = model.rudder();
+    if (!rudder)
+      throw InvalidInput(
+          fmt::format("{}: rudder command for a {} model without rudder (inputs: {})",
+                      rudder_origin, model.form(), model.input_names()));
+    auto check = [&](double angle) {
+      if (std::abs(angle) > rudder->max_angle * (1.0 + 1e-12))
+        throw InvalidInput(fmt::format("{}: rudder angle {} deg beyond the model's limit {} deg",
+                                       rudder_origin, num(angle * 180.0 / std::numbers::pi),
+                                       num(rudder->max_angle * 180.0 / std::numbers::pi)));
+    };
+    check(input.rudder->initial);
+    for (const auto& step : input.rudder->steps) check(step.value);
+  }
+  if (input.propeller && !model.propeller())
+    throw InvalidInput(
+        fmt::format("{}: propeller command for a {} model without propeller "
+                    "(inputs: {})",
+                    propeller_origin, model.form(), model.input_names()));
+}
+
+void prepare_initial_state(const Model& model, Scenario& scenario) {
+  const auto* vessel = dynamic_cast<const Vessel*>(&model);
+  if (!vessel && scenario.hold_surge_speed)
+    throw InvalidInput(fmt::format(
+        "hold_surge_speed: the surge-damping thrust is defined for the matrix vessel, not a {} "
+        "model (command the propeller instead)",
+        model.form()));
+  if (!vessel) {
+    if (scenario.start_at_critical_speed) {
+      const auto result = analysis::critical_speed(model);
+      if (!result.usable() || !result.u_crit)
+        throw NumericalFailure(
+            fmt::format("start_at_critical_speed: no critical speed ({})", result.brief_report()));
+      scenario.input.nu0(0) = *result.u_crit;
+    }
+    return;
+  }
   std::optional<double> u_crit;
   if (scenario.start_at_critical_speed) {
-    const auto result = analysis::critical_speed(vessel);
+    const auto result = analysis::critical_speed(*vessel);
     if (!result.usable() || !result.u_crit)
       throw NumericalFailure(
           fmt::format("start_at_critical_speed: no critical speed ({})", result.brief_report()));
     u_crit = result.u_crit;
   }
-  apply_scenario_flags(vessel, u_crit, scenario);
+  apply_scenario_flags(*vessel, u_crit, scenario);
 }
 
 void run(const SimulateOptions& o) {
@@ -192,24 +260,24 @@ void run(const SimulateOptions& o) {
   const OutputTarget target = o.output.target();
   target.check(inputs);
   Scenario scenario;
-  const VesselSpec spec = load_inputs(o, scenario);
+  const std::unique_ptr<Model> model = load_inputs(o, scenario);
   if (!scenario.vessel_file.empty()) {
     inputs.push_back({"the scenario's vessel", scenario.vessel_file});
     target.check(inputs);
   }
   apply_flags(o, flags, scenario);
-  const Vessel vessel(spec);
-  prepare_initial_state(vessel, scenario);
+  check_commands(*model, scenario.input, flags, o.scenario);
+  prepare_initial_state(*model, scenario);
 
-  const SimulationResult result = simulate(vessel, scenario.input, scenario.options);
+  const SimulationResult result = simulate(*model, scenario.input, scenario.options);
   if (!result.ok())
     throw NumericalFailure(fmt::format("simulation failed: {}", result.brief_report()));
   for (const Sample& s : result.samples)
     if (!s.p.allFinite() || !s.nu.allFinite())
       throw NumericalFailure(fmt::format("simulation: non-finite state at t = {} s", num(s.t)));
-  const Json summary = summary_json(result, scenario, vessel);
+  const Json summary = summary_json(result, scenario, *model);
   require_finite(summary, "simulate");
-  const std::string csv = trajectory_csv(result, scenario.input.current);
+  const std::string csv = trajectory_csv(result, scenario.input.current, *model);
   if (o.output.out.empty()) {
     write_stdout(csv);
     if (o.output.json) write_stderr(summary.dump() + "\n");  // one line: stderr
@@ -226,7 +294,8 @@ void register_simulate(CLI::App& app) {
   auto* verb = app.add_subcommand(
       "simulate",
       "Simulate the model in time; trajectory CSV t,x,y,psi,u,v,r,U,chi,beta,u_r,v_r,beta_r,U_r,"
-      "x_p,x_pr,F_u,F_v,F_r (SI, rad; empty field = undefined)");
+      "x_p,x_pr,F_u,F_v,F_r (SI, rad; empty field = undefined), plus delta_cmd,delta for a "
+      "model with a rudder and n_cmd,n with a propeller");
   opts->verb = verb;
   add_vessel_options(*verb, opts->vessel);
   add_output_options(*verb, opts->output);
@@ -242,6 +311,12 @@ void register_simulate(CLI::App& app) {
   verb->add_option("--abs-tol", opts->abs_tol, "Adaptive absolute tolerance (default 1e-8)");
   verb->add_option("--rel-tol", opts->rel_tol, "Adaptive relative tolerance (default 1e-8)");
   verb->add_option("--max-steps", opts->max_steps, "Step limit (default 1e7)");
+  verb->add_option("--rudder-deg", opts->rudder_deg,
+                   "Constant rudder command [deg] (> 0 turns to starboard; models with a rudder; "
+                   "overrides the scenario's [[rudder]] steps)");
+  verb->add_option("--n", opts->n,
+                   "Constant propeller command [1/s] (models with a propeller; overrides the "
+                   "scenario's [[propeller]] steps)");
   verb->add_option("--integrator", opts->integrator, "rk4 | adaptive (default adaptive)")
       ->check(CLI::IsMember({"rk4", "adaptive"}));
   verb->callback([opts] { run(*opts); });

@@ -86,6 +86,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <numbers>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -409,13 +410,94 @@ void save_vessel(const VesselSpec& spec, const std::filesystem::path& file) {
   write_file_atomically(file, vessel_to_toml(spec));
 }
 
+namespace {
+
+// [[force]] steps: piecewise-constant generalized force from t on.
+void parse_force_steps(const Reporter& rep, const toml::table& root, Scenario& sc) {
+  std::vector<std::size_t> step_lines;
+  if (const auto* force = root.get("force")) {
+    const auto* arr = force->as_array();
+    if (!arr || !arr->is_array_of_tables())
+      rep.fail(line_of(*force), "force",
+               fmt::format("expected [[force]] tables with t and value, got {}", describe(*force)));
+    for (std::size_t k = 0; k < arr->size(); ++k) {
+      const auto& step = *arr->get(k)->as_table();
+      const std::string prefix = fmt::format("force[{}]", k + 1);
+      check_keys(rep, step, prefix, {"t", "value"});
+      const toml::node* t = step.get("t");
+      const toml::node* value = step.get("value");
+      if (!t) rep.fail(line_of(step), prefix + ".t", "missing (the step time [s])");
+      if (!value)
+        rep.fail(line_of(step), prefix + ".value", "missing ([F_u, F_v, F_r] in N, N, N m)");
+      ForceSchedule::Step s{number_of(rep, *t, prefix + ".t"),
+                            vec3_of(rep, *value, prefix + ".value", "F_u, F_v, F_r")};
+      if (k > 0 && s.t <= sc.input.force.steps.back().t)
+        rep.fail(line_of(*t), prefix + ".t",
+                 fmt::format("time {} s must be after the previous step's {} s (times strictly "
+                             "increasing)",
+                             s.t, sc.input.force.steps.back().t));
+      sc.input.force.steps.push_back(s);
+      step_lines.push_back(line_of(*t));
+    }
+  }
+  try {
+    sc.input.force.validate();
+  } catch (const InvalidInput& e) {
+    rep.fail(step_lines.empty() ? 1 : step_lines.front(), "force", e.what());
+  }
+}
+
+// [[rudder]] steps (t, angle [rad] or angle_deg [deg]; δ > 0 turns to starboard) and
+// [[propeller]] steps (t, n [1/s]): piecewise-constant commands from t on, 0 before the first.
+std::optional<InputSchedule> parse_command_steps(const Reporter& rep, const toml::table& root,
+                                                 std::string_view table, std::string_view key,
+                                                 std::string_view deg_key) {
+  const auto* node = root.get(table);
+  if (!node) return std::nullopt;
+  const auto* arr = node->as_array();
+  const std::string unit =
+      deg_key.empty() ? std::string(key) : fmt::format("{} or {}", key, deg_key);
+  if (!arr || !arr->is_array_of_tables())
+    rep.fail(
+        line_of(*node), table,
+        fmt::format("expected [[{}]] tables with t and {}, got {}", table, unit, describe(*node)));
+  InputSchedule schedule;
+  for (std::size_t k = 0; k < arr->size(); ++k) {
+    const auto& step = *arr->get(k)->as_table();
+    const std::string prefix = fmt::format("{}[{}]", table, k + 1);
+    std::vector<std::string> allowed{"t", std::string(key)};
+    if (!deg_key.empty()) allowed.emplace_back(deg_key);
+    check_keys(rep, step, prefix, allowed);
+    const toml::node* t = step.get("t");
+    const toml::node* value = step.get(key);
+    const toml::node* deg = deg_key.empty() ? nullptr : step.get(deg_key);
+    if (!t) rep.fail(line_of(step), prefix + ".t", "missing (the step time [s])");
+    if (!value && !deg) rep.fail(line_of(step), join_path(prefix, key), "missing (" + unit + ")");
+    if (value && deg)
+      rep.fail(line_of(*deg), join_path(prefix, deg_key),
+               fmt::format("give either {} or {}, not both", key, deg_key));
+    InputSchedule::Step s{number_of(rep, *t, prefix + ".t"), 0.0};
+    s.value = value ? number_of(rep, *value, join_path(prefix, key))
+                    : number_of(rep, *deg, join_path(prefix, deg_key)) * std::numbers::pi / 180.0;
+    if (k > 0 && s.t <= schedule.steps.back().t)
+      rep.fail(line_of(*t), prefix + ".t",
+               fmt::format("time {} s must be after the previous step's {} s (times strictly "
+                           "increasing)",
+                           s.t, schedule.steps.back().t));
+    schedule.steps.push_back(s);
+  }
+  return schedule;
+}
+
+}  // namespace
+
 Scenario parse_scenario(std::string_view toml_text, const std::string& origin) {
   const Reporter rep(origin);
   const toml::table root = parse_toml(rep, toml_text);
   check_keys(rep, root, "",
              {"name", "vessel", "duration", "output_interval", "integrator", "dt", "abs_tol",
               "rel_tol", "min_step", "max_steps", "start_at_critical_speed", "hold_surge_speed",
-              "initial", "current", "force"});
+              "initial", "current", "force", "rudder", "propeller"});
 
   Scenario sc;
   std::map<std::string, std::size_t> lines;
@@ -530,37 +612,9 @@ Scenario parse_scenario(std::string_view toml_text, const std::string& origin) {
                fmt::format("must be >= 0, got {}", sc.input.current.speed));
   }
 
-  std::vector<std::size_t> step_lines;
-  if (const auto* force = root.get("force")) {
-    const auto* arr = force->as_array();
-    if (!arr || !arr->is_array_of_tables())
-      rep.fail(line_of(*force), "force",
-               fmt::format("expected [[force]] tables with t and value, got {}", describe(*force)));
-    for (std::size_t k = 0; k < arr->size(); ++k) {
-      const auto& step = *arr->get(k)->as_table();
-      const std::string prefix = fmt::format("force[{}]", k + 1);
-      check_keys(rep, step, prefix, {"t", "value"});
-      const toml::node* t = step.get("t");
-      const toml::node* value = step.get("value");
-      if (!t) rep.fail(line_of(step), prefix + ".t", "missing (the step time [s])");
-      if (!value)
-        rep.fail(line_of(step), prefix + ".value", "missing ([F_u, F_v, F_r] in N, N, N m)");
-      ForceSchedule::Step s{number_of(rep, *t, prefix + ".t"),
-                            vec3_of(rep, *value, prefix + ".value", "F_u, F_v, F_r")};
-      if (k > 0 && s.t <= sc.input.force.steps.back().t)
-        rep.fail(line_of(*t), prefix + ".t",
-                 fmt::format("time {} s must be after the previous step's {} s (times strictly "
-                             "increasing)",
-                             s.t, sc.input.force.steps.back().t));
-      sc.input.force.steps.push_back(s);
-      step_lines.push_back(line_of(*t));
-    }
-  }
-  try {
-    sc.input.force.validate();
-  } catch (const InvalidInput& e) {
-    rep.fail(step_lines.empty() ? 1 : step_lines.front(), "force", e.what());
-  }
+  parse_force_steps(rep, root, sc);
+  sc.input.rudder = parse_command_steps(rep, root, "rudder", "angle", "angle_deg");
+  sc.input.propeller = parse_command_steps(rep, root, "propeller", "n", "");
   return sc;
 }
 
