@@ -21,7 +21,8 @@ Mat3 added_mass_coriolis(const Vessel& vessel, const Vec3& nu_r) {
 
 namespace {
 // Diagonal of the nonlinear damping D_nl(nu_r).
-Vec3 nonlinear_damping_diagonal(const Vessel& vessel, const Vec3& nu_r) {
+[[gnu::always_inline]] inline Vec3 nonlinear_damping_diagonal(const Vessel& vessel,
+                                                              const Vec3& nu_r) {
   const Vec3& q = vessel.quadratic_damping();
   const Vec3& c = vessel.cubic_damping();
   Vec3 d;
@@ -31,7 +32,7 @@ Vec3 nonlinear_damping_diagonal(const Vessel& vessel, const Vec3& nu_r) {
   } else {
     d = q.cwiseProduct(nu_r.cwiseAbs());
   }
-  d += c.cwiseProduct(nu_r.cwiseAbs2());
+  if (!c.isZero(0.0)) d += c.cwiseProduct(nu_r.cwiseAbs2());  // + 0 · x² changes nothing
   return d;
 }
 }  // namespace
@@ -101,8 +102,9 @@ Mat3 velocity_jacobian(const Vessel& vessel, const Current& current, double psi,
 namespace {
 // eq. (9) for diagonal M_RB, M_A, M⁻¹ and D_l in scalars: the same operations as the matrix
 // expressions below without the products with zeros (so the same numbers, faster).
-Vec3 acceleration_diagonal(const Vessel& vessel, const Current& current, double psi, const Vec3& nu,
-                           const Vec3& force) {
+[[gnu::always_inline]] inline Vec3 acceleration_diagonal(const Vessel& vessel,
+                                                         const Current& current, double psi,
+                                                         const Vec3& nu, const Vec3& force) {
   const double u = nu(0), v = nu(1), r = nu(2);
   double ur = u, vr = v;
   double f0 = force(0), f1 = force(1), f2 = force(2);
@@ -147,6 +149,20 @@ Vec3 acceleration(const Vessel& vessel, const Current& current, double psi, cons
   rhs -= damping_force(vessel, nu_r) + coriolis_force(vessel.rigid_body_mass(), nu) +
          coriolis_force(vessel.added_mass(), nu_r);
   return vessel.mass_matrix_inverse() * rhs;  // eq. (9)
+}
+
+void state_derivative(const Vessel& vessel, const Current& current, const double* x,
+                      const Vec3& force, double* dx) {
+  const double c = std::cos(x[2]), s = std::sin(x[2]);
+  dx[0] = c * x[3] - s * x[4];  // eq. (1)
+  dx[1] = s * x[3] + c * x[4];
+  dx[2] = x[5];
+  const Vec3 nu(x[3], x[4], x[5]);
+  const Vec3 nu_dot = vessel.is_diagonal() ? acceleration_diagonal(vessel, current, x[2], nu, force)
+                                           : acceleration(vessel, current, x[2], nu, force);
+  dx[3] = nu_dot(0);
+  dx[4] = nu_dot(1);
+  dx[5] = nu_dot(2);
 }
 
 StateDerivative dynamics(const Vessel& vessel, const Current& current, const Vec3& p,

@@ -132,10 +132,7 @@ struct VesselSystem {
   const Current* current;
   Vec3 force;
   void operator()(const State6& x, State6& dxdt, double /*t*/) const {
-    const Vec3 p(x[0], x[1], x[2]);
-    const Vec3 nu(x[3], x[4], x[5]);
-    const StateDerivative d = dynamics(*vessel, *current, p, nu, force);
-    dxdt = {d.p_dot(0), d.p_dot(1), d.p_dot(2), d.nu_dot(0), d.nu_dot(1), d.nu_dot(2)};
+    state_derivative(*vessel, *current, x.data(), force, dxdt.data());
   }
 };
 

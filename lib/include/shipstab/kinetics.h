@@ -54,6 +54,11 @@ struct StateDerivative {
 StateDerivative dynamics(const Vessel& vessel, const Current& current, const Vec3& p,
                          const Vec3& nu, const Vec3& force);
 
+/// The same for the state x = [x, y, ψ, u, v, r] into dx (the simulator's hot path: one call,
+/// no temporaries); the numbers are those of dynamics().
+void state_derivative(const Vessel& vessel, const Current& current, const double* x,
+                      const Vec3& force, double* dx);
+
 /// Kinetic energy ½ nuᵀ M_RB nu + ½ nu_rᵀ M_A nu_r [J] (reduces to ½ nuᵀ M nu without current).
 double kinetic_energy(const Vessel& vessel, const Current& current, double psi, const Vec3& nu);
 
