@@ -242,15 +242,36 @@ std::vector<std::complex<double>> eigenvalues_at(const Model& model, double u0,
   return std::move(*e);
 }
 
+std::optional<double> straight_other_side_max_real(const Model& model, double u0,
+                                                   Subsystem subsystem) {
+  if (subsystem == Subsystem::kFull || dynamic_cast<const Vessel*>(&model)) return std::nullopt;
+  std::unique_ptr<Model> scaled;
+  Vec3 nu;
+  InputVec input;
+  if (!straight_point(model, u0, scaled, nu, input, nullptr)) return std::nullopt;
+  const Model& m = scaled ? *scaled : model;
+  if (!m.has_kink(nu, nu, input)) return std::nullopt;
+  const Mat3 a = m.velocity_jacobian(Current{}, 0.0, nu, input, -1);
+  if (subsystem == Subsystem::kSwayYaw) return eigenvalues_2x2(a.block<2, 2>(1, 1))[0].real();
+  return sorted_eigenvalues_fixed<3>(a)[0].real();
+}
+
 double max_real_eigenvalue(const Model& model, double u0, Subsystem subsystem, std::string* why) {
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  double value = kNaN;
   if (subsystem == Subsystem::kSwayYaw) {
     const auto a = straight_velocity_jacobian(model, u0, why);
-    return a ? eigenvalues_2x2(a->block<2, 2>(1, 1))[0].real() : kNaN;
+    if (!a) return kNaN;
+    value = eigenvalues_2x2(a->block<2, 2>(1, 1))[0].real();
+  } else {
+    const auto e = subsystem == Subsystem::kFull ? full_eigenvalues(model, u0, false, why)
+                                                 : eigenvalues_or_why(model, u0, subsystem, why);
+    if (!e) return kNaN;
+    value = e->front().real();
   }
-  const auto e = subsystem == Subsystem::kFull ? full_eigenvalues(model, u0, false, why)
-                                               : eigenvalues_or_why(model, u0, subsystem, why);
-  return e ? e->front().real() : kNaN;
+  if (const auto other = straight_other_side_max_real(model, u0, subsystem))
+    value = std::max(value, *other);
+  return value;
 }
 
 bool CriticalSpeedOptions::is_valid(std::string* why) const {

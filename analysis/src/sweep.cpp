@@ -137,6 +137,11 @@ bool compute_point(const M& model, Subsystem subsystem, SweepPoint& pt) {
       break;
     }
   }
+  // At a kink (MMG at β = 0) the point is stable only when both one-sided linearizations are;
+  // the eigenvalues listed are side +1's, max_real covers both sides.
+  if constexpr (!std::is_same_v<M, Vessel>)
+    if (const auto other = straight_other_side_max_real(model, pt.u0, subsystem))
+      pt.max_real = std::max(pt.max_real, *other);
   pt.stability = classify(pt.max_real, scale);
   return true;
 }

@@ -8,6 +8,8 @@
 #include <numbers>
 
 #include "shipstab/analysis/nomoto.h"
+#include "shipstab/analysis/stability.h"
+#include "shipstab/analysis/sweep.h"
 #include "shipstab/analysis/trim.h"
 #include "shipstab/model/registry.h"
 
@@ -211,6 +213,40 @@ TEST(PublishedShips, Kvlcc2TrimAndNomotoScale) {
   EXPECT_NEAR(nf.T3, nm.T3 * s, 1e-8 * std::abs(nm.T3 * s));
   EXPECT_NEAR(nf.stability_criterion_prime, nm.stability_criterion_prime,
               1e-8 * std::abs(nm.stability_criterion_prime));
+}
+
+// KVLCC2's straight run sits on the kink of its rudder/propeller laws (β = 0): the sway–yaw
+// linearization of side +1 is stable, side −1 is not (the Nomoto C changes sign, see nomoto).
+// Straight-motion stability (critical speed, sweep) takes both sides: the larger max Re λ,
+// computed here independently from the two one-sided Jacobians at the trim.
+TEST(PublishedShips, Kvlcc2StraightStabilityTakesBothSidesOfTheKink) {
+  const auto m = load("kvlcc2_l7.toml");
+  const analysis::TrimResult t = analysis::trim_straight(*m, 1.179);
+  ASSERT_TRUE(t.usable()) << t.brief_report();
+  ASSERT_TRUE(m->has_kink(t.nu, t.nu, t.input));
+  auto side_max = [&](int side) {
+    const Mat3 a = m->velocity_jacobian(Current{}, 0.0, t.nu, t.input, side);
+    return analysis::eigenvalues_2x2(a.block<2, 2>(1, 1))[0].real();
+  };
+  const double plus = side_max(+1), minus = side_max(-1);
+  EXPECT_LT(plus, 0.0);
+  EXPECT_GT(minus, 0.0);
+  const double both = analysis::max_real_eigenvalue(*m, 1.179);
+  EXPECT_EQ(both, std::max(plus, minus));
+  const auto other =
+      analysis::straight_other_side_max_real(*m, 1.179, analysis::Subsystem::kSwayYaw);
+  ASSERT_TRUE(other);
+  EXPECT_EQ(*other, minus);
+  analysis::SweepOptions o;
+  o.u_min = o.u_max = 1.179;
+  o.n_u = 1;
+  const auto points = analysis::sweep(*m, o);
+  ASSERT_EQ(points.size(), 1u);
+  EXPECT_EQ(points[0].max_real, both);
+  EXPECT_EQ(points[0].stability, analysis::Stability::kUnstable);
+  // The matrix vessel has no kink: nothing changes there.
+  EXPECT_FALSE(
+      analysis::straight_other_side_max_real(Vessel(), 5.0, analysis::Subsystem::kSwayYaw));
 }
 
 }  // namespace

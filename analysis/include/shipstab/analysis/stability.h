@@ -55,7 +55,13 @@ std::optional<Mat3> straight_velocity_jacobian(const Model& model, double u0,
 /// Throws NumericalFailure naming u0 when the straight trim fails.
 std::vector<std::complex<double>> eigenvalues_at(const Model& model, double u0,
                                                  Subsystem subsystem = Subsystem::kSwayYaw);
-/// The largest real part of those eigenvalues, ignoring the pose's structural zeros (kFull).
+/// Where the model's force has a kink at the straight point itself (Model::has_kink, e.g. an MMG
+/// model at β = 0): the largest real eigenvalue of the other one-sided linearization (side −1)
+/// of the sway–yaw or velocity subsystem. nullopt: no kink there (or the trim failed, or kFull).
+std::optional<double> straight_other_side_max_real(const Model& model, double u0,
+                                                   Subsystem subsystem);
+/// The largest real part of those eigenvalues, ignoring the pose's structural zeros (kFull);
+/// at a kink the larger of both one-sided values (stable only when both sides are).
 /// NaN when the straight trim fails (never a plausible number); `why` then says why.
 double max_real_eigenvalue(const Model& model, double u0, Subsystem subsystem = Subsystem::kSwayYaw,
                            std::string* why = nullptr);
