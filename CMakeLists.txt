@@ -15,6 +15,13 @@ option(SHIPSTAB_WERROR "Treat warnings as errors in project code" ${SHIPSTAB_TOP
 option(SHIPSTAB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SHIPSTAB_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 
+# ccache where it is installed (.ci/install-deps installs it): rebuilds of unchanged files are
+# cache hits, across build folders too (CCACHE_BASEDIR, see the README's Development section).
+find_program(SHIPSTAB_CCACHE ccache)
+if(SHIPSTAB_TOP_LEVEL AND SHIPSTAB_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${SHIPSTAB_CCACHE})
+endif()
+
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
