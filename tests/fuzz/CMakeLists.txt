@@ -9,14 +9,10 @@ endif()
 set(SHIPSTAB_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=undefined
                              -fno-omit-frame-pointer -g)
 set(SHIPSTAB_LIB_DIR ${PROJECT_SOURCE_DIR}/lib)
-add_library(shipstab_fuzz_model OBJECT
-  ${SHIPSTAB_LIB_DIR}/src/types.cpp
-  ${SHIPSTAB_LIB_DIR}/src/kinematics.cpp
-  ${SHIPSTAB_LIB_DIR}/src/vessel.cpp
-  ${SHIPSTAB_LIB_DIR}/src/kinetics.cpp
-  ${SHIPSTAB_LIB_DIR}/src/simulation.cpp
-  ${SHIPSTAB_LIB_DIR}/src/vessel_io.cpp
-  ${SHIPSTAB_LIB_DIR}/src/atomic_file.cpp)
+# The model library's own source list (one list: a new lib source is fuzzed too).
+get_target_property(SHIPSTAB_FUZZ_SOURCES shipstab_model SOURCES)
+list(TRANSFORM SHIPSTAB_FUZZ_SOURCES PREPEND ${SHIPSTAB_LIB_DIR}/)
+add_library(shipstab_fuzz_model OBJECT ${SHIPSTAB_FUZZ_SOURCES})
 target_include_directories(shipstab_fuzz_model PUBLIC ${SHIPSTAB_LIB_DIR}/include)
 target_link_libraries(shipstab_fuzz_model PUBLIC Eigen3::Eigen Boost::headers fmt::fmt
                                                  tomlplusplus::tomlplusplus)
