@@ -246,10 +246,7 @@ std::vector<std::complex<double>> sorted_eigenvalues(const Eigen::MatrixXd& a) {
   std::vector<std::complex<double>> out(static_cast<std::size_t>(a.rows()));
   for (Eigen::Index i = 0; i < a.rows(); ++i)
     out[static_cast<std::size_t>(i)] = es.eigenvalues()(i);
-  std::sort(out.begin(), out.end(), [](const auto& x, const auto& y) {
-    if (x.real() != y.real()) return x.real() > y.real();
-    return x.imag() > y.imag();
-  });
+  std::sort(out.begin(), out.end(), eigenvalue_order);  // the one order (stability.h)
   return out;
 }
 
