@@ -62,7 +62,8 @@ std::vector<std::string> ParameterTable::keys() const {
 
 void ParameterTable::check_domain(const ParameterInfo& info, double value) const {
   if (!std::isfinite(value))
-    throw InvalidInput(fmt::format("parameter '{}' must be finite, got {}", info.key, value));
+    throw InvalidInput(InputLocation{.key = info.key},
+                       fmt::format("must be finite, got {}", value));
   const bool below = info.lower_open ? !(value > info.lower) : !(value >= info.lower);
   if (below || !(value <= info.upper)) {
     const std::string lo = std::isfinite(info.lower)
@@ -70,9 +71,10 @@ void ParameterTable::check_domain(const ParameterInfo& info, double value) const
                                : std::string();
     const std::string hi =
         std::isfinite(info.upper) ? fmt::format("<= {}", info.upper) : std::string();
-    throw InvalidInput(fmt::format("parameter '{}' must be {}{}{} [{}], got {}", info.key, lo,
-                                   !lo.empty() && !hi.empty() ? " and " : "", hi, info.unit,
-                                   value));
+    throw InvalidInput(
+        InputLocation{.key = info.key},
+        fmt::format("must be {}{}{} [{}], got {}", lo, !lo.empty() && !hi.empty() ? " and " : "",
+                    hi, info.unit, value));
   }
 }
 
@@ -149,7 +151,7 @@ std::unique_ptr<Model> Model::with_text(std::string_view key, std::string_view v
   const char* last = value.data() + value.size();
   auto [ptr, ec] = std::from_chars(first, last, number);
   if (ec != std::errc() || ptr != last || value.empty())
-    throw InvalidInput(fmt::format("parameter '{}': '{}' is not a number", info.key, value));
+    throw InvalidInput(InputLocation{.key = info.key}, fmt::format("is not a number: '{}'", value));
   return with(info.key, number);
 }
 

@@ -19,11 +19,10 @@ std::size_t line_of(const toml::node& node) {
 }
 
 void Reporter::fail(std::size_t line, std::string_view key, std::string_view what) const {
-  throw InvalidInput(
-      one_line(fmt::format("{}:{}: key '{}': {}", origin_, line == 0 ? 1 : line, key, what)));
+  throw InvalidInput(InputLocation{origin_, line, std::string(key), {}}, what);
 }
 void Reporter::fail_plain(std::size_t line, std::string_view what) const {
-  throw InvalidInput(one_line(fmt::format("{}:{}: {}", origin_, line == 0 ? 1 : line, what)));
+  throw InvalidInput(InputLocation{origin_, line, {}, {}}, what);
 }
 
 std::string_view type_name(const toml::node& node) {

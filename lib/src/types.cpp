@@ -25,6 +25,20 @@ std::string one_line(std::string_view text) {
   return out;
 }
 
+std::string InvalidInput::format(const InputLocation& where, std::string_view problem) {
+  std::string out;
+  if (!where.file.empty()) {
+    out = fmt::format("{}:{}: ", where.file, where.line == 0 ? 1 : where.line);
+    if (!where.key.empty()) out += fmt::format("key '{}': ", where.key);
+  } else if (!where.flag.empty()) {
+    out = where.key.empty() ? fmt::format("{}: ", where.flag)
+                            : fmt::format("{} '{}': ", where.flag, where.key);
+  } else if (!where.key.empty()) {
+    out = fmt::format("parameter '{}' ", where.key);
+  }
+  return one_line(out + std::string(problem));
+}
+
 void require_finite(double value, const std::string& what) {
   if (!std::isfinite(value))
     throw InvalidInput(fmt::format("{} must be finite, got {}", what, value));

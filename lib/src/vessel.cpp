@@ -142,9 +142,11 @@ void set_parameter_text(VesselSpec& spec, std::string_view key, std::string_view
   const char* last = value.data() + value.size();
   auto [ptr, ec] = std::from_chars(first, last, number);
   if (ec != std::errc() || ptr != last || value.empty())
-    throw InvalidInput(fmt::format("parameter '{}': '{}' is not a number", key, value));
+    throw InvalidInput(InputLocation{.key = std::string(key)},
+                       fmt::format("is not a number: '{}'", value));
   if (!std::isfinite(number))
-    throw InvalidInput(fmt::format("parameter '{}' must be finite, got {}", key, value));
+    throw InvalidInput(InputLocation{.key = std::string(key)},
+                       fmt::format("must be finite, got {}", value));
   set_parameter(spec, key, number);
 }
 
@@ -202,11 +204,13 @@ namespace {
 void validate_idealized(const IdealizedShipInputs& in) {
   auto positive = [](double v, std::string_view key) {
     if (!std::isfinite(v) || v <= 0.0)
-      throw InvalidInput(fmt::format("parameter '{}' must be finite and > 0, got {}", key, v));
+      throw InvalidInput(InputLocation{.key = std::string(key)},
+                         fmt::format("must be finite and > 0, got {}", v));
   };
   auto non_negative = [](double v, std::string_view key) {
     if (!std::isfinite(v) || v < 0.0)
-      throw InvalidInput(fmt::format("parameter '{}' must be finite and >= 0, got {}", key, v));
+      throw InvalidInput(InputLocation{.key = std::string(key)},
+                         fmt::format("must be finite and >= 0, got {}", v));
   };
   positive(in.length, "length");
   positive(in.breadth_ratio, "breadth_ratio");
@@ -224,29 +228,35 @@ void validate_idealized(const IdealizedShipInputs& in) {
   const auto d = derive(in);
   if (!std::isfinite(d.mass) || !std::isfinite(d.iz) || !std::isfinite(d.d33q) || d.mass <= 0.0 ||
       d.iz <= 0.0)
-    throw InvalidInput(fmt::format(
-        "parameter 'length' = {} gives a non-finite or zero mass or inertia (m = {}, I_z = {})",
-        in.length, d.mass, d.iz));
+    throw InvalidInput(
+        InputLocation{.key = "length"},
+        fmt::format("value {} gives a non-finite or zero mass or inertia (m = {}, I_z = {})",
+                    in.length, d.mass, d.iz));
 }
 
 void validate_general(const GeneralVesselInputs& g) {
   for (const auto& k : kGeneralKeys) {
     const double v = g.*k.member;
     if (!std::isfinite(v))
-      throw InvalidInput(fmt::format("parameter '{}' must be finite, got {}", k.name, v));
+      throw InvalidInput(InputLocation{.key = std::string(k.name)},
+                         fmt::format("must be finite, got {}", v));
   }
   auto positive = [](double v, std::string_view key) {
-    if (v <= 0.0) throw InvalidInput(fmt::format("parameter '{}' must be > 0, got {}", key, v));
+    if (v <= 0.0)
+      throw InvalidInput(InputLocation{.key = std::string(key)},
+                         fmt::format("must be > 0, got {}", v));
   };
   auto non_negative = [](double v, std::string_view key) {
-    if (v < 0.0) throw InvalidInput(fmt::format("parameter '{}' must be >= 0, got {}", key, v));
+    if (v < 0.0)
+      throw InvalidInput(InputLocation{.key = std::string(key)},
+                         fmt::format("must be >= 0, got {}", v));
   };
   positive(g.mass, "rigid_body.mass");
   positive(g.iz, "rigid_body.iz");
   if (g.iz <= g.mass * g.xg * g.xg)
-    throw InvalidInput(fmt::format(
-        "parameter 'rigid_body.iz' = {} must exceed m x_g² = {} (M_RB not positive definite)", g.iz,
-        g.mass * g.xg * g.xg));
+    throw InvalidInput(InputLocation{.key = "rigid_body.iz"},
+                       fmt::format("value {} must exceed m x_g² = {} (M_RB not positive definite)",
+                                   g.iz, g.mass * g.xg * g.xg));
   non_negative(g.a11, "added_mass.a11");
   non_negative(g.a22, "added_mass.a22");
   non_negative(g.a33, "added_mass.a33");
@@ -279,13 +289,15 @@ Vessel::Vessel(VesselSpec spec) : spec_(std::move(spec)) {
   const Eigen::SelfAdjointEigenSolver<Mat3> ma_eig(m_a_, Eigen::EigenvaluesOnly);
   const double ma_min = ma_eig.eigenvalues().minCoeff();
   if (ma_min < -1e-12 * m_a_.cwiseAbs().maxCoeff())
-    throw InvalidInput(fmt::format(
-        "added mass matrix M_A is not positive semi-definite (smallest eigenvalue {:.6g}); check "
-        "added_mass.a12, a13, a23 against the diagonal",
-        ma_min));
+    throw InvalidInput(
+        InputLocation{.key = "added_mass"},
+        fmt::format("matrix M_A is not positive semi-definite (smallest eigenvalue {:.6g}); check "
+                    "added_mass.a12, a13, a23 against the diagonal",
+                    ma_min));
   const Eigen::LLT<Mat3> llt(m_);
   if (llt.info() != Eigen::Success)
-    throw InvalidInput("mass matrix M = M_RB + M_A is not positive definite");
+    throw InvalidInput(InputLocation{.key = "added_mass"},
+                       "gives a mass matrix M = M_RB + M_A that is not positive definite");
   m_inv_ = llt.solve(Mat3::Identity());
   m_inv_ = 0.5 * (m_inv_ + m_inv_.transpose()).eval();
   auto is_diag = [](const Mat3& a) { return (a - Mat3(a.diagonal().asDiagonal())).isZero(0.0); };

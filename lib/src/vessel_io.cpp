@@ -197,22 +197,6 @@ class VesselReader {
   std::map<std::string, std::size_t> lines_;
 };
 
-/// "parameter 'KEY' must be > 0, got -1" → KEY and "must be > 0, got -1".
-std::pair<std::string, std::string> split_parameter_message(std::string_view msg) {
-  constexpr std::string_view kPrefix = "parameter '";
-  if (msg.rfind(kPrefix, 0) == 0) {
-    const auto end = msg.find('\'', kPrefix.size());
-    if (end != std::string_view::npos) {
-      std::string key(msg.substr(kPrefix.size(), end - kPrefix.size()));
-      std::string rest(msg.substr(end + 1));
-      while (!rest.empty() && rest.front() == ' ') rest.erase(0, 1);
-      if (rest.rfind("= ", 0) == 0) rest = "value " + rest.substr(2);
-      return {key, rest};
-    }
-  }
-  return {};
-}
-
 // ─── number formatting ──────────────────────────────────────────────────────────────────────
 
 }  // namespace
@@ -346,27 +330,22 @@ VesselSpec parse_vessel(std::string_view toml_text, const std::string& origin) {
   try {
     const Vessel vessel(spec);
   } catch (const InvalidInput& e) {
-    const std::string_view msg = e.what();
-    if (auto [key, rest] = split_parameter_message(msg); !key.empty())
-      rep.fail(reader.line_for(key), key, rest);
-    if (msg.find("added mass") != std::string_view::npos ||
-        msg.find("M = M_RB + M_A") != std::string_view::npos) {
-      // Blame the largest off-diagonal added mass written in the file, else the table.
-      std::string key = "added_mass";
-      if (!spec.is_idealized()) {
-        const auto& g = std::get<GeneralVesselInputs>(spec.inputs);
-        double worst = 0.0;
-        for (const auto& [name, v] : {std::pair<std::string, double>{"added_mass.a12", g.a12},
-                                      {"added_mass.a13", g.a13},
-                                      {"added_mass.a23", g.a23}})
-          if (reader.has(name) && std::abs(v) > worst) {
-            worst = std::abs(v);
-            key = name;
-          }
-      }
-      rep.fail(reader.line_for(key), key, msg);
+    std::string key = e.where().key;
+    if (key == "added_mass" && !spec.is_idealized()) {
+      // M_A or M not positive definite: blame the largest off-diagonal added mass written in
+      // the file, else the table.
+      const auto& g = std::get<GeneralVesselInputs>(spec.inputs);
+      double worst = 0.0;
+      for (const auto& [name, v] : {std::pair<std::string, double>{"added_mass.a12", g.a12},
+                                    {"added_mass.a13", g.a13},
+                                    {"added_mass.a23", g.a23}})
+        if (reader.has(name) && std::abs(v) > worst) {
+          worst = std::abs(v);
+          key = name;
+        }
     }
-    rep.fail(1, "vessel", msg);
+    if (!key.empty()) rep.fail(reader.line_for(key), key, e.problem());
+    rep.fail(1, "vessel", e.problem());
   }
   return spec;
 }

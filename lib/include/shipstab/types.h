@@ -12,6 +12,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -28,11 +29,40 @@ using Mat6 = Eigen::Matrix<double, 6, 6>;
 /// in a message (a key, a value, a file name) can never break the one-line error contract.
 std::string one_line(std::string_view text);
 
+/// Where a user-input error is: a file and line, a key (a dotted parameter or file key), a
+/// command-line flag; any may be empty (line 0: unknown).
+struct InputLocation {
+  std::string file{};
+  std::size_t line{0};
+  std::string key{};
+  std::string flag{};
+};
+
 /// Thrown for user input that is invalid (bad file, bad key, non-physical parameter).
 /// The message is one line and names the file:line:key, the flag, or the parameter at fault.
+/// The location is carried as data (where(), problem()); the message is formatted from it in
+/// one place (format()):
+///   file and key   "FILE:LINE: key 'KEY': PROBLEM"
+///   file only      "FILE:LINE: PROBLEM"
+///   flag           "FLAG: PROBLEM"  (with a key: "FLAG 'KEY': PROBLEM")
+///   key only       "parameter 'KEY' PROBLEM"
+///   nothing        "PROBLEM"
 class InvalidInput : public std::runtime_error {
  public:
-  explicit InvalidInput(std::string_view what) : std::runtime_error(one_line(what)) {}
+  explicit InvalidInput(std::string_view what)
+      : std::runtime_error(one_line(what)), problem_(one_line(what)) {}
+  InvalidInput(InputLocation where, std::string_view problem)
+      : std::runtime_error(format(where, problem)),
+        where_(std::move(where)),
+        problem_(one_line(problem)) {}
+  const InputLocation& where() const noexcept { return where_; }
+  /// The message without its location.
+  const std::string& problem() const noexcept { return problem_; }
+  static std::string format(const InputLocation& where, std::string_view problem);
+
+ private:
+  InputLocation where_{};
+  std::string problem_{};
 };
 
 /// Thrown when a numerical routine fails (no convergence, non-finite state, step underflow)
