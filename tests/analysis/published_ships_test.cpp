@@ -38,24 +38,26 @@ TEST(PublishedShips, MarinerNomotoIndices) {
   EXPECT_TRUE(at_zero.stable);
   EXPECT_EQ(at_zero.status, "ok");
 
-  // At the trimmed point (bias balanced by δ0 ≈ −1.1° and a small drift) the indices move a
-  // little. Measured: with u held at U0 and F_u free (the source's implicit surge balance)
-  // T1 −0.009 %, K −0.046 % (< 0.05 % as the issue states); with Δu free as well (the straight
-  // trim of a speed-scaled model: the rudder's drag slows the ship by 1.4 mm/s) K −0.084 %,
-  // T1 +0.03 %, because the dimensional K scales with U and Y_uδ u' enters b.
+  // At the trimmed point (bias balanced by δ0 ≈ −1.1° and a small drift, u = U0 held with F_u
+  // taking the surge balance the source leaves implicit) the indices move by less than 0.05 %
+  // (measured: T1 −0.009 %, K −0.046 %). The same trim with Δu free as well (the rudder's drag
+  // slows the ship by 1.4 mm/s) would move K by −0.084 %: the dimensional K scales with U.
   const analysis::NomotoResult trimmed = analysis::nomoto(*m, 7.7175);
   ASSERT_EQ(trimmed.status, "ok");
-  EXPECT_LT(trimmed.nu(0), 7.7175);
-  TrimRequest held = m->straight_trim_request(7.7175);
-  held.u = 7.7175;
-  held.free_inputs = {"delta", "F_u"};
-  const analysis::TrimResult held_trim = analysis::trim(*m, held);
-  ASSERT_TRUE(held_trim.usable()) << held_trim.brief_report();
-  const analysis::NomotoResult at_u0 = analysis::nomoto_at(*m, held_trim.nu, held_trim.input);
-  for (const auto& [r, tol] : {std::pair{at_u0, 5e-4}, std::pair{trimmed, 1e-3}})
-    for (auto [a, b] : {std::pair{r.T1, at_zero.T1}, std::pair{r.T2, at_zero.T2},
-                        std::pair{r.T3, at_zero.T3}, std::pair{r.K, at_zero.K}})
-      EXPECT_LT(std::abs(a / b - 1.0), tol) << a << " vs " << b;
+  EXPECT_EQ(trimmed.nu(0), 7.7175);
+  for (auto [a, b] : {std::pair{trimmed.T1, at_zero.T1}, std::pair{trimmed.T2, at_zero.T2},
+                      std::pair{trimmed.T3, at_zero.T3}, std::pair{trimmed.K, at_zero.K}})
+    EXPECT_LT(std::abs(a / b - 1.0), 5e-4) << a << " vs " << b;
+  TrimRequest slowed = m->straight_trim_request(7.7175);
+  slowed.u.reset();
+  slowed.free_inputs = {"delta"};
+  const analysis::TrimResult slowed_trim = analysis::trim(*m, slowed);
+  ASSERT_TRUE(slowed_trim.usable()) << slowed_trim.brief_report();
+  EXPECT_LT(slowed_trim.nu(0), 7.7175);
+  const analysis::NomotoResult at_slowed =
+      analysis::nomoto_at(*m, slowed_trim.nu, slowed_trim.input);
+  EXPECT_GT(std::abs(at_slowed.K / at_zero.K - 1.0), 5e-4);
+  EXPECT_LT(std::abs(at_slowed.K / at_zero.K - 1.0), 1e-3);
   // The prime-system indices do not depend on the speed: T scales as 1/U, K as U.
   const analysis::NomotoResult fast = analysis::nomoto(*m, 2.0 * 7.7175);
   ASSERT_EQ(fast.status, "ok");

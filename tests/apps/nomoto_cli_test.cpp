@@ -18,12 +18,12 @@ TEST_F(NomotoCli, MarinerIndicesAsJson) {
   const auto r = run("nomoto --vessel '" + kVessels + "mariner.toml' --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const json j = json::parse(r.out);
-  // At the straight trim (δ0 ≈ −1.1°, Δu free): within 0.1 % of the linear indices at
+  // At the straight trim (δ0 ≈ −1.1°, u = U0): within 0.05 % of the linear indices at
   // Δu = v = r = δ = 0 (T1 = 117.98 s, T2 = 7.763 s, T3 = 18.53 s, K = 0.18499 1/s).
-  EXPECT_NEAR(j["T1"].get<double>(), 117.98, 0.1);
-  EXPECT_NEAR(j["T2"].get<double>(), 7.763, 0.01);
-  EXPECT_NEAR(j["T3"].get<double>(), 18.53, 0.02);
-  EXPECT_NEAR(j["K"].get<double>(), 0.18499, 0.0002);
+  EXPECT_NEAR(j["T1"].get<double>(), 117.98, 0.0005 * 117.98);
+  EXPECT_NEAR(j["T2"].get<double>(), 7.763, 0.0005 * 7.763);
+  EXPECT_NEAR(j["T3"].get<double>(), 18.53, 0.0005 * 18.53);
+  EXPECT_NEAR(j["K"].get<double>(), 0.18499, 0.0005 * 0.18499);
   EXPECT_NEAR(j["T"].get<double>(),
               j["T1"].get<double>() + j["T2"].get<double>() - j["T3"].get<double>(), 1e-9);
   EXPECT_NEAR(j["stability_criterion_prime"].get<double>(), 6.08e-6, 0.01e-6);

@@ -131,11 +131,13 @@ TEST(Abkowitz, SetAndWithSpeed) {
   EXPECT_EQ(fast->get("design_speed"), 10.0);
   EXPECT_THROW(m->with_speed(0.0), InvalidInput);
   const TrimRequest req = m->straight_trim_request(7.7175);
-  EXPECT_FALSE(req.u);
+  // u = U0 held (the implicit surge balance of the source: F_u free), v and δ free.
+  ASSERT_TRUE(req.u);
+  EXPECT_EQ(*req.u, 7.7175);
   EXPECT_FALSE(req.v);
   ASSERT_TRUE(req.r);
   EXPECT_EQ(*req.r, 0.0);
-  EXPECT_EQ(req.free_inputs, std::vector<std::string>{"delta"});
+  EXPECT_EQ(req.free_inputs, (std::vector<std::string>{"delta", "F_u"}));
 }
 
 std::string expect_error(const std::string& text) {

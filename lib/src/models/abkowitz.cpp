@@ -137,8 +137,7 @@ std::optional<Problem> check(const forms::ParamValues& v) {
 AbkowitzModel::AbkowitzModel(std::shared_ptr<const forms::ParamValues> values)
     : values_(std::move(values)) {
   const auto& v = *values_;
-  if (const auto p = check(v))
-    throw InvalidInput(fmt::format("parameter '{}' {}", p->key, p->message));
+  if (const auto p = check(v)) throw InvalidInput(InputLocation{.key = p->key}, p->message);
   auto text = [&](const char* key) {
     auto it = v.text.find(key);
     return it == v.text.end() ? std::string() : it->second;
@@ -275,10 +274,15 @@ std::unique_ptr<Model> AbkowitzModel::with_speed(double u) const {
   return with("design_speed", u);
 }
 
+// Straight motion at the design speed: u = U0 held, r = 0; v and δ free (the bias terms need a
+// rudder offset and a drift), and F_u free: the surge balance at U0 is implicit in the source
+// (the propeller that holds U0 is not modelled), so the rudder's and the drift's drag is taken
+// by F_u instead of slowing the ship.
 TrimRequest AbkowitzModel::straight_trim_request(double /*u*/) const {
   TrimRequest request;
+  request.u = u0_;
   request.r = 0.0;
-  request.free_inputs = {"delta"};
+  request.free_inputs = {"delta", "F_u"};
   request.input = default_input();
   request.nu_guess = Vec3(u0_, 0.0, 0.0);
   return request;
@@ -293,7 +297,9 @@ std::unique_ptr<Model> parse_abkowitz(const toml::table& file, const toml_util::
   try {
     return std::make_unique<AbkowitzModel>(std::move(values));
   } catch (const InvalidInput& e) {
-    rep.fail_plain(1, e.what());
+    if (!e.where().key.empty())
+      rep.fail(line_of_key(file, e.where().key), e.where().key, e.problem());
+    rep.fail_plain(1, e.problem());
   }
 }
 

@@ -106,6 +106,12 @@ class Model {
   virtual const std::string& source() const = 0;
   /// Ship length L [m] (used for scaling, nondimensional numbers and ship lengths).
   virtual double length() const = 0;
+  /// The speed the model's data were given for (Abkowitz U0, the MMG design speed) [m/s]: the
+  /// default speed of trims, maneuvers and the report; nullopt where there is none (matrix ship).
+  virtual std::optional<double> design_speed() const { return std::nullopt; }
+  /// Model scale: this model's length over the full-scale ship's (1 at full scale). Criteria in
+  /// L/V (the IMO zig-zag limits) use L / scale and V / √scale (Froude similarity).
+  virtual double scale() const { return 1.0; }
 
   // ---- Inputs ------------------------------------------------------------------------------
   virtual std::span<const InputInfo> inputs() const = 0;
@@ -173,7 +179,7 @@ class Model {
   virtual std::unique_ptr<Model> with_speed(double u) const;
   /// The request "straight motion at surge speed u": r = 0, v and the model's straight-course
   /// inputs free (e.g. F_u and F_r, or delta and n); for a speed-scaled model u is its design
-  /// speed and Δu is free too.
+  /// speed (Abkowitz: u = U0 held, delta and F_u free: the source's implicit surge balance).
   virtual TrimRequest straight_trim_request(double u) const = 0;
   /// The request "steady turn at surge speed u and yaw rate r" (v and inputs free).
   virtual TrimRequest turn_trim_request(double u, double r) const;

@@ -45,7 +45,7 @@ class AbkowitzModel final : public Model {
   const std::string& name() const override { return name_; }
   const std::string& source() const override { return source_; }
   double length() const override { return length_; }
-  double design_speed() const { return u0_; }
+  std::optional<double> design_speed() const override { return u0_; }
   double density() const { return rho_; }
   double rudder_sign() const { return sign_; }
   /// A coefficient by its term name without the "coefficients." prefix ("Y.v"), 0 if absent.

@@ -54,10 +54,10 @@ class MmgModel final : public Model {
   const std::string& source() const override { return source_; }
   double length() const override { return p_.L; }
   /// Model scale λ⁻¹ (model length over full-scale length; 1 at full scale).
-  double scale() const { return p_.scale; }
+  double scale() const override { return p_.scale; }
   /// L / scale: the length criteria in L/V (IMO zig-zag limits) use, with the speed V / √scale.
   double full_scale_length() const { return p_.L / p_.scale; }
-  double design_speed() const { return p_.u0; }
+  std::optional<double> design_speed() const override { return p_.u0; }
   double mass() const { return p_.m; }
   WakeLaw wake_law() const { return wake_law_; }
 
