@@ -7,6 +7,7 @@
 #include <array>
 #include <numbers>
 
+#include "hull_force.h"
 #include "shipstab/model/model_base.h"
 #include "shipstab/vessel.h"
 
@@ -34,18 +35,11 @@ class RudderShip final : public ModelBase<RudderShip, 5> {
   Eigen::Matrix<T, 3, 1> force_t(const Eigen::Matrix<T, 3, 1>& nu,
                                  const Eigen::Matrix<T, 3, 1>& nu_r,
                                  const Eigen::Matrix<T, 5, 1>& in, int /*side*/) const {
-    using V3 = Eigen::Matrix<T, 3, 1>;
-    auto coriolis = [](const Mat3& m, const V3& x) {
-      const V3 h = m.cast<T>() * x;
-      return V3(-x(2) * h(1), x(2) * h(0), x(0) * h(1) - x(1) * h(0));
-    };
-    const Vec3& q = hull_.quadratic_damping();
-    V3 damping = hull_.linear_damping().cast<T>() * nu_r;
-    for (int i = 0; i < 3; ++i) damping(i) += q(i) * guarded_abs(nu_r(i)) * nu_r(i);
     const T& delta = in(0);
     const T& n = in(1);
-    V3 tau = in.template tail<3>() - damping - coriolis(hull_.rigid_body_mass(), nu) -
-             coriolis(hull_.added_mass(), nu_r);
+    Eigen::Matrix<T, 3, 1> tau =
+        in.template tail<3>() +
+        hull_force(hull_, nu, nu_r, [](const T& x) { return guarded_abs(x); });
     tau(0) += t_n_ * n * guarded_abs(n);
     tau(1) += y_delta_ * delta;
     tau(2) += n_delta_ * delta;

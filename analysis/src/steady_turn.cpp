@@ -11,6 +11,7 @@
 #include <limits>
 #include <tuple>
 
+#include "shipstab/analysis/stability.h"
 #include "shipstab/analysis/trim.h"
 
 namespace shipstab::analysis {
@@ -76,8 +77,7 @@ Equilibrium make_equilibrium(const Vessel& vessel, const Vec3& nu, const Vec3& f
   const Mat3 a = jacobian(vessel, nu, force);
   Eigen::EigenSolver<Mat3> es(a, false);
   e.eigenvalues.assign(es.eigenvalues().data(), es.eigenvalues().data() + 3);
-  std::sort(e.eigenvalues.begin(), e.eigenvalues.end(),
-            [](const auto& x, const auto& y) { return x.real() > y.real(); });
+  std::sort(e.eigenvalues.begin(), e.eigenvalues.end(), eigenvalue_order);  // stability.h
   double scale = 0.0;
   for (const auto& l : e.eigenvalues) scale = std::max(scale, std::abs(l));
   e.max_real = e.eigenvalues.front().real();

@@ -14,6 +14,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "hull_force.h"
 #include "shipstab/model/model_base.h"
 #include "shipstab/vessel.h"
 
@@ -32,18 +33,9 @@ class RudderShip final : public ModelBase<RudderShip, 4> {
   Eigen::Matrix<T, 3, 1> force_t(const Eigen::Matrix<T, 3, 1>& nu,
                                  const Eigen::Matrix<T, 3, 1>& nu_r,
                                  const Eigen::Matrix<T, 4, 1>& in, int side) const {
-    using V3 = Eigen::Matrix<T, 3, 1>;
     using std::abs;
-    auto coriolis = [](const Mat3& m, const V3& x) {
-      const V3 h = m.cast<T>() * x;
-      return V3(-x(2) * h(1), x(2) * h(0), x(0) * h(1) - x(1) * h(0));
-    };
-    const Vec3& q = hull_.quadratic_damping();
-    V3 d_nl;
-    for (int i = 0; i < 3; ++i) d_nl(i) = q(i) * abs(nu_r(i));
-    const V3 damping = hull_.linear_damping().cast<T>() * nu_r + d_nl.cwiseProduct(nu_r);
-    V3 tau = in.template tail<3>() - damping - coriolis(hull_.rigid_body_mass(), nu) -
-             coriolis(hull_.added_mass(), nu_r);
+    Eigen::Matrix<T, 3, 1> tau =
+        in.template tail<3>() + hull_force(hull_, nu, nu_r, [](const T& x) { return abs(x); });
     tau(1) += y_delta_ * in(0);
     tau(2) += n_delta_ * in(0);
     if (kink_ != 0.0) {
