@@ -12,6 +12,7 @@
 #include <memory>
 
 #include "cli_common.h"
+#include "model_options.h"
 #include "shipstab/plots/report.h"
 #include "shipstab/plots/staging.h"
 #include "shipstab/report/report_data.h"
@@ -105,12 +106,12 @@ void probe_out_dir(const std::string& out_dir) {
 
 void run(const ReportArgs& a) {
   report::ReportDataOptions data_options = checked_options(a);
-  const VesselSpec spec = resolve_spec(a.vessel);
-  const Vessel checked(spec);  // a non-physical vessel fails here, before any analysis
+  // Any model form; a non-physical vessel fails here, before any analysis.
+  const std::shared_ptr<const Model> model = resolve_model(a.vessel);
   probe_out_dir(a.out_dir);
   auto progress = [](const std::string& line) { std::cerr << "shipstab report: " << line << '\n'; };
   data_options.progress = progress;
-  const report::ReportData data = report::compute_report_data(spec, data_options);
+  const report::ReportData data = report::compute_report_data(model, data_options);
   plots::ReportOptions o;
   o.out_dir = a.out_dir;
   o.plots = !a.no_plots;

@@ -180,9 +180,8 @@ Figure stability_map_figure(const StabilityMap& map) {
 
 namespace {
 // Splits a branch into runs of equal sway–yaw stability, each drawn solid (stable) or dashed.
-void add_branch(Panel& p, const TurnBranch& b, int color,
-                double (*x_of)(const analysis::Equilibrium&),
-                double (*y_of)(const analysis::Equilibrium&)) {
+template <class XOf, class YOf>
+void add_branch(Panel& p, const TurnBranch& b, int color, XOf x_of, YOf y_of) {
   bool first_stable = true, first_unstable = true;
   std::size_t i = 0;
   while (i < b.points.size()) {
@@ -217,6 +216,8 @@ double r_of(const analysis::Equilibrium& e) {
 }  // namespace
 
 Figure turn_branches_figure(const std::vector<TurnBranch>& branches, double u_crit) {
+  const bool rudder = !branches.empty() && branches.front().input == "delta";
+  if (rudder) return spiral_branch_figure(branches);
   Figure f;
   f.name = "turn_branches";
   f.title = fmt::format(
@@ -243,6 +244,36 @@ Figure turn_branches_figure(const std::vector<TurnBranch>& branches, double u_cr
   return f;
 }
 
+Figure spiral_branch_figure(const std::vector<TurnBranch>& branches) {
+  constexpr double kDeg = 180.0 / std::numbers::pi;
+  Figure f;
+  f.name = "turn_branches";
+  f.title = "Spiral curve r(δ): steady turns continued in the rudder angle";
+  f.caption =
+      "Yaw rate of the steady turn held by the rudder angle δ (every other input at its "
+      "straight-motion trim value). Solid: stable in sway–yaw; dashed: unstable. A directionally "
+      "unstable ship's curve folds back (folds marked): between the folds the direct spiral "
+      "jumps (the hysteresis loop), the reverse spiral follows the dashed middle branch.";
+  Panel p;
+  p.title = "r(δ); solid stable, dashed unstable, circles: folds";
+  p.x_label = "δ [deg]";
+  p.y_label = "r [rad/s]";
+  int color = 1;
+  for (const TurnBranch& b : branches) {
+    const auto delta_deg = [&](const analysis::Equilibrium& e) {
+      return e.input(b.input_index) * kDeg;
+    };
+    add_branch(p, b, color, delta_deg, r_of);
+    for (const auto& fold : b.folds)
+      p.markers.push_back({delta_deg(fold), fold.nu(2), fmt::format("fold u={}", g(b.u))});
+    color = color % 7 + 1;
+  }
+  p.legend_position = "outside right top";
+  f.width = 1150;
+  f.panels.push_back(std::move(p));
+  return f;
+}
+
 Figure pivot_figure(const std::vector<PivotCurve>& curves) {
   Figure f;
   f.name = "pivot_point";
@@ -260,6 +291,10 @@ Figure pivot_figure(const std::vector<PivotCurve>& curves) {
   for (const PivotCurve& b : curves) {
     Series s = line(fmt::format("steady turn, u = {} m/s", g(b.u)), Style::kSolid, color);
     for (const auto& pt : b.points) {
+      if (!s.x.empty() && (s.x.back() < 0) != (pt.r < 0)) {  // no line across r = 0
+        s.x.push_back(std::numeric_limits<double>::quiet_NaN());
+        s.y.push_back(std::numeric_limits<double>::quiet_NaN());
+      }
       s.x.push_back(pt.r);
       s.y.push_back(pt.x_p);
     }
@@ -275,7 +310,7 @@ Figure pivot_figure(const std::vector<PivotCurve>& curves) {
       est.y = {b.linear_pivot, b.linear_pivot};
     }
     p.series.push_back(std::move(s));
-    p.series.push_back(std::move(est));
+    if (std::isfinite(b.linear_pivot)) p.series.push_back(std::move(est));  // matrix ship only
     color = color % 7 + 1;
   }
   p.legend_position = "outside right top";

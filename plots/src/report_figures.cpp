@@ -28,8 +28,8 @@ std::vector<Figure> report_figures(const report::ReportData& d) {
     figures.push_back(trajectory_figure(sim.result, in.force));
     figures.push_back(time_series_figure(sim.result, in.current, in.force, sim.clip_x_p));
   }
-  const report::TuningSection& tune = d.tuning;
-  if (tune.tuned_vessel_valid) {
+  if (d.tuning && d.tuning->tuned_vessel_valid) {
+    const report::TuningSection& tune = *d.tuning;
     figures.push_back(tune_history_figure(tune.result));
     figures.push_back(tune_threshold_figure(d.eigen_sweep.sweep, tune.tuned_sweep,
                                             tune.target_u_crit, tune.tuned_u_crit));
@@ -45,14 +45,19 @@ std::string simulation_csv(const SimulationResult& result) {
   return csv;
 }
 
+// Branches in an input other than F_r (a rudder's delta) add that input as the last column.
 std::string steady_turns_csv(const report::TurnSection& turns) {
-  std::string csv = "u,r,v,F_u,F_r,x_p,max_real_sway_yaw,stable_sway_yaw\n";
+  const bool extra = !turns.speeds.empty() && turns.speeds.front().curve.input != "F_r";
+  std::string csv = "u,r,v,F_u,F_r,x_p,max_real_sway_yaw,stable_sway_yaw";
+  csv += extra ? "," + turns.speeds.front().curve.input + "\n" : "\n";
   for (const auto& t : turns.speeds)
-    for (const auto& e : t.curve.points)
+    for (const auto& e : t.curve.points) {
       csv +=
-          fmt::format("{},{},{},{},{},{},{},{}\n", t.u, e.nu(2), e.nu(1), e.force(0), e.force(2),
+          fmt::format("{},{},{},{},{},{},{},{}", t.u, e.nu(2), e.nu(1), e.force(0), e.force(2),
                       e.pivot_point ? fmt::format("{}", *e.pivot_point) : "nan",
                       e.max_real_sway_yaw, e.stability_sway_yaw == an::Stability::kStable ? 1 : 0);
+      csv += extra ? fmt::format(",{}\n", e.input(t.curve.input_index)) : "\n";
+    }
   return csv;
 }
 

@@ -46,100 +46,179 @@ std::string matrix_html(const Mat3& m, std::string_view unit) {
   return s;
 }
 
-std::string vessel_html(const report::ReportData& d) {
-  const VesselSpec& spec = d.spec;
-  const Vessel& vessel = d.vessel;
+// One section of the page: its anchor, heading and body.
+struct PageSection {
+  std::string id, title, html;
+};
+
+std::string parameter_rows(const report::ReportData& d) {
   std::string rows;
-  for (const auto& key : parameter_names(spec))
-    rows += fmt::format("<tr><td><code>{}</code></td><td>{}</td></tr>", esc(key),
-                        cell(get_parameter(spec, key)));
+  for (const auto& p : d.info.parameters)
+    rows += fmt::format("<tr><td><code>{}</code></td><td>{}</td><td>{}</td></tr>", esc(p.key),
+                        cell(p.value), esc(p.unit));
+  return rows;
+}
+
+std::string matrix_vessel_html(const report::ReportData& d) {
+  const VesselSpec& spec = *d.spec;
+  const Vessel& vessel = *d.vessel;
   const Vec3 dq = vessel.quadratic_damping(), dc = vessel.cubic_damping();
   return fmt::format(
-      "<h2 id=\"vessel\">1. Vessel</h2><p><b>{}</b> — {}. Drag law: <code>{}</code>.</p>"
-      "<div class=\"cols\"><div><h3>Parameters (vessel-file keys)</h3><table><tr><th>key</th>"
-      "<th>value [SI]</th></tr>{}</table></div><div><h3>Derived matrices</h3>"
+      "<p>Drag law: <code>{}</code>.</p><h3>Derived matrices</h3>"
       "<p>M = M<sub>RB</sub> + M<sub>A</sub></p>{}<p>D<sub>l</sub> (linear damping)</p>{}"
       "<p>Quadratic damping [d11q, d22q, d33q]: {}, {}, {} <span class=\"unit\">[kg/m, kg/m, "
-      "kg m²]</span></p><p>Cubic damping [d11c, d22c, d33c]: {}, {}, {}</p></div></div>",
-      esc(spec.name), esc(spec.source), esc(to_string(spec.drag_law)), rows,
-      matrix_html(vessel.mass_matrix(), "[kg, kg m, kg m²]"),
+      "kg m²]</span></p><p>Cubic damping [d11c, d22c, d33c]: {}, {}, {}</p>",
+      esc(to_string(spec.drag_law)), matrix_html(vessel.mass_matrix(), "[kg, kg m, kg m²]"),
       matrix_html(vessel.linear_damping(), "[N s/m, N s, N m s]"), cell(dq(0)), cell(dq(1)),
       cell(dq(2)), cell(dc(0)), cell(dc(1)), cell(dc(2)));
 }
 
-std::string note_rows(const std::vector<report::NoteCheck>& checks) {
+PageSection vessel_section(const report::ReportData& d) {
+  const report::ModelSection& m = d.info;
+  std::string inputs;
+  for (const auto& in : m.inputs) inputs += (inputs.empty() ? "" : ", ") + esc(in);
+  const std::string speed =
+      m.design_speed ? fmt::format(", design speed {} m/s", cell(*m.design_speed)) : "";
+  const std::string scale = m.scale != 1.0 ? fmt::format(", model scale {}", cell(m.scale)) : "";
+  return {"vessel", "Vessel",
+          fmt::format("<p><b>{}</b> — {}. Form <code>{}</code>, L = {} m{}{}; inputs: {}.</p>"
+                      "<div class=\"cols\"><div><h3>Parameters (vessel-file keys)</h3><table>"
+                      "<tr><th>key</th><th>value</th><th>unit</th></tr>{}</table></div><div>{}"
+                      "</div></div>",
+                      esc(m.name), esc(m.source), esc(m.form), cell(m.length), speed, scale, inputs,
+                      parameter_rows(d), d.vessel ? matrix_vessel_html(d) : "")};
+}
+
+PageSection note_section(const std::vector<report::NoteCheck>& checks) {
   std::string rows;
   for (const auto& c : checks)
     rows += fmt::format(
         "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
         esc(c.quantity), esc(c.equation), cell(c.note), cell(c.computed), esc(c.unit),
         rel_diff(c.note, c.computed), esc(c.how));
-  return rows;
+  return {"note", "The note's numbers beside the computed values",
+          "<table><tr><th>quantity</th><th>equation</th><th>note</th><th>computed</th><th>unit"
+          "</th><th>rel. diff.</th><th>how</th></tr>" +
+              rows + "</table>"};
 }
 
-std::string eigenvalue_rows(const std::vector<report::EigenvalueRow>& rows) {
-  std::string out;
-  for (const auto& row : rows)
+PageSection eigenvalue_section(const report::ReportData& d) {
+  std::string rows;
+  for (const auto& row : d.eigenvalues)
     for (std::size_t k = 0; k < row.numeric.size(); ++k) {
       const std::complex<double> l = row.numeric[k];
       const double c = row.closed_form && k < 2 ? (*row.closed_form)[k] : kNaN;
-      out += fmt::format("<tr><td>{}</td><td>λ{}</td><td>{}</td><td>{}{}</td><td>{}</td></tr>",
-                         cell(row.u0), k + 1, cell(c), cell(l.real()),
-                         l.imag() != 0 ? fmt::format(" {:+.3g}i", l.imag()) : std::string(),
-                         rel_diff(c, l.real()));
+      rows += fmt::format("<tr><td>{}</td><td>λ{}</td><td>{}</td><td>{}{}</td><td>{}</td></tr>",
+                          cell(row.u0), k + 1, cell(c), cell(l.real()),
+                          l.imag() != 0 ? fmt::format(" {:+.3g}i", l.imag()) : std::string(),
+                          rel_diff(c, l.real()));
     }
-  return out;
+  const std::string intro =
+      d.vessel ? "<p>Closed form eq. (22) against the numerical eigenvalues of the analytic "
+                 "Jacobian (2×2 (v, r) block).</p>"
+               : "<p>Numerical eigenvalues of the sway–yaw (v, r) block of the linearization "
+                 "about the straight-motion trim at each speed (eq. (22) is the note's matrix "
+                 "ship only).</p>";
+  return {"eig", "Sway–yaw eigenvalues at chosen speeds",
+          intro +
+              "<table><tr><th>u0 [m/s]</th><th></th><th>eq. (22) [1/s]</th><th>numerical "
+              "[1/s]</th><th>rel. diff.</th></tr>" +
+              rows + "</table><p>Critical-speed solver: " + esc(d.critical.numeric.brief_report()) +
+              "</p>"};
 }
 
-std::string turn_rows(const report::TurnSection& turns, double u_ref) {
-  std::string rows;
+PageSection nomoto_section(const report::NomotoSection& n) {
+  const an::NomotoResult& r = n.result;
+  return {
+      "nomoto", "Nomoto indices",
+      fmt::format(
+          "<p>Linear Nomoto model of the yaw response to the rudder (Fossen 2011 §7.2) at the "
+          "straight-motion trim, u = {} m/s; status <b>{}</b>.</p><table><tr><th>K [1/s]</th>"
+          "<th>T1 [s]</th><th>T2 [s]</th><th>T3 [s]</th><th>T = T1 + T2 − T3 [s]</th><th>C' "
+          "[-]</th><th>stable</th></tr><tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>"
+          "{}</td><td>{}</td><td>{}</td></tr></table>",
+          cell(r.nu(0)), esc(r.status), cell(r.K), cell(r.T1), cell(r.T2), cell(r.T3), cell(r.T),
+          fmt::format("{:.4e}", r.stability_criterion_prime), r.stable ? "yes" : "no")};
+}
+
+std::string fold_text(const report::TurnBranch& curve, const an::Fold& f) {
+  return fmt::format("r = {} rad/s at {} = {} {} ({}, {} → {})<br>", cell(f.equilibrium.nu(2)),
+                     esc(curve.input), cell(f.value), esc(curve.input_unit),
+                     f.located ? "located" : "NOT located", esc(an::to_string(f.before)),
+                     esc(an::to_string(f.after)));
+}
+
+PageSection turn_section(const report::ReportData& d) {
+  const report::TurnSection& turns = d.turns;
+  std::string rows, input = "F_r", unit = "N m";
   for (const auto& t : turns.speeds) {
     const an::BranchResult& br = t.branch;
+    input = t.curve.input;
+    unit = t.curve.input_unit;
     std::string folds;
-    for (const auto& f : br.folds)
-      folds +=
-          fmt::format("r = {} rad/s at F_r = {} N m ({}, {} → {})<br>", cell(f.equilibrium.nu(2)),
-                      cell(f.equilibrium.force(2)), f.located ? "located" : "NOT located",
-                      esc(an::to_string(f.before)), esc(an::to_string(f.after)));
+    for (const auto& f : br.folds) folds += fold_text(t.curve, f);
     rows += fmt::format(
         "<tr><td>{}</td><td>{}</td><td>{}</td><td>{} / {}</td><td>{}</td><td>{}</td><td>{} "
         "({} steps)</td></tr>",
-        cell(t.u), t.u < u_ref ? "below" : "above", cell(t.straight_max_real), t.stable_points,
-        t.curve.points.size(), folds.empty() ? "none (F_r(r) monotone)" : folds,
+        cell(t.u),
+        d.vessel ? (t.u < d.critical.u_ref ? "below u_crit" : "above u_crit") : "design speed",
+        cell(t.straight_max_real), t.stable_points, t.curve.points.size(),
+        folds.empty() ? fmt::format("none (r({}) monotone)", esc(input)) : folds,
         cell(br.loop_width), esc(an::to_string(br.status)), br.steps);
   }
-  return rows;
+  const std::string intro =
+      d.vessel ? fmt::format(
+                     "<p>Steady turns at fixed surge speed (F_v = 0) by pseudo-arclength "
+                     "continuation from straight motion, yaw rate r ∈ [−{0}, {0}] rad/s; folds "
+                     "located where dF_r/ds = 0. Stability of the sway–yaw system with the surge "
+                     "speed held.",
+                     cell(turns.r_max))
+               : "<p>The spiral curve: steady turns r(δ) by pseudo-arclength continuation in "
+                 "the rudder angle from straight motion, every other input held at the straight "
+                 "trim; folds (the reverse-spiral loop of an unstable ship) where dδ/ds = 0.";
+  return {"turns", d.vessel ? "Steady turns and folds" : "Spiral curve by continuation",
+          intro +
+              " Data: <a href=\"steady_turns.csv\">steady_turns.csv</a>.</p><table><tr><th>u "
+              "[m/s]</th><th></th><th>straight-line max Re λ [1/s]</th><th>stable points</th>"
+              "<th>folds</th><th>loop width [" +
+              esc(unit) + "]</th><th>continuation</th></tr>" + rows + "</table>"};
 }
 
-std::string pivot_rows(const report::TurnSection& turns) {
+PageSection pivot_section(const report::TurnSection& turns) {
   std::string rows;
   for (const auto& t : turns.speeds)
     rows += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
                         cell(t.u), cell(t.curve.linear_pivot), cell(t.small_r),
                         cell(t.small_r_pivot), rel_diff(t.curve.linear_pivot, t.small_r_pivot));
-  return rows;
+  return {"pivot", "Pivot point",
+          "<table><tr><th>u [m/s]</th><th>eq. (27) m11 u/d22 [m]</th><th>r [rad/s]</th><th>"
+          "steady turn −v/r [m]</th><th>rel. diff.</th></tr>" +
+              rows + "</table>"};
 }
 
-std::string simulation_html(const report::SimulationSection& s) {
-  if (!s.run) return "<p class=\"warn\">Simulation not run: no critical speed to start at.</p>";
+PageSection simulation_section(const report::SimulationSection& s) {
+  const std::string title = "Example simulation";
+  if (!s.run) return {"sim", title, "<p class=\"warn\">Not run: " + esc(s.skipped) + ".</p>"};
   const SimulationResult& res = s.result;
-  if (res.samples.empty()) return {};
+  if (res.samples.empty()) return {"sim", title, ""};
   const Scenario& sc = s.scenario;
   const Sample& last = res.samples.back();
-  return fmt::format(
-      "<p>Scenario: <i>{}</i>. Start u = {} m/s{}, current {} m/s towards {} rad, {} s. "
-      "Integrator: {} ({} steps, {} rejected), status <b>{}</b>. Final state at t = {} s: "
-      "x = {} m, y = {} m, ψ = {} rad, u = {} m/s, v = {} m/s, r = {} rad/s. Data: <a "
-      "href=\"simulation.csv\">simulation.csv</a>.</p>",
-      esc(sc.name), cell(sc.input.nu0(0)),
-      sc.start_at_critical_speed ? " (= numerical u_crit)" : "", cell(sc.input.current.speed),
-      cell(sc.input.current.direction), cell(sc.options.duration),
-      esc(to_string(sc.options.integrator)), res.steps, res.rejected_steps,
-      esc(to_string(res.status)), cell(last.t), cell(last.p(0)), cell(last.p(1)), cell(last.p(2)),
-      cell(last.nu(0)), cell(last.nu(1)), cell(last.nu(2)));
+  return {
+      "sim", title,
+      fmt::format(
+          "<p>Scenario: <i>{}</i>. Start u = {} m/s{}, current {} m/s towards {} rad, {} s. "
+          "Integrator: {} ({} steps, {} rejected), status <b>{}</b>. Final state at t = {} "
+          "s: x = {} m, y = {} m, ψ = {} rad, u = {} m/s, v = {} m/s, r = {} rad/s. Data: <a "
+          "href=\"simulation.csv\">simulation.csv</a>.</p>",
+          esc(sc.name), cell(sc.input.nu0(0)),
+          sc.start_at_critical_speed ? " (= numerical u_crit)" : "", cell(sc.input.current.speed),
+          cell(sc.input.current.direction), cell(sc.options.duration),
+          esc(to_string(sc.options.integrator)), res.steps, res.rejected_steps,
+          esc(to_string(res.status)), cell(last.t), cell(last.p(0)), cell(last.p(1)),
+          cell(last.p(2)), cell(last.nu(0)), cell(last.nu(1)), cell(last.nu(2)))};
 }
 
-std::string tuning_html(const report::TuningSection& s) {
+PageSection tuning_section(const report::TuningSection& s) {
   const an::TuneResult& tr = s.result;
   std::string rows;
   for (const auto& p : tr.parameters)
@@ -147,14 +226,42 @@ std::string tuning_html(const report::TuningSection& s) {
                         esc(p.key), cell(p.initial), cell(p.value), cell(p.lower), cell(p.upper));
   const double closed_form =
       s.tuned_vessel_valid ? s.tuned_u_crit_closed_form.value_or(kNaN) : kNaN;
-  return fmt::format(
-      "<p>Free parameter a22 (bounded), target: critical speed {} m/s (the ship made unstable "
-      "above {} m/s). Algorithm {}: status <b>{}</b> ({}), {} evaluations, objective {}. The "
-      "tuned vessel's numerical u_crit: <b>{} m/s</b> (eq. 24: {} m/s).</p><table><tr><th>key"
-      "</th><th>initial</th><th>tuned</th><th>bounds</th></tr>{}</table>",
-      cell(s.target_u_crit), cell(s.target_u_crit), esc(tr.algorithm),
-      esc(an::to_string(tr.status)), esc(tr.nlopt_result), tr.evaluations,
-      fmt::format("{:.3e}", tr.objective), cell(s.tuned_u_crit), cell(closed_form), rows);
+  return {"tune", "Tuning example",
+          fmt::format(
+              "<p>Free parameter a22 (bounded), target: critical speed {} m/s (the ship made "
+              "unstable above {} m/s). Algorithm {}: status <b>{}</b> ({}), {} evaluations, "
+              "objective {}. The tuned vessel's numerical u_crit: <b>{} m/s</b> (eq. 24: {} "
+              "m/s).</p><table><tr><th>key</th><th>initial</th><th>tuned</th><th>bounds</th>"
+              "</tr>{}</table>",
+              cell(s.target_u_crit), cell(s.target_u_crit), esc(tr.algorithm),
+              esc(an::to_string(tr.status)), esc(tr.nlopt_result), tr.evaluations,
+              fmt::format("{:.3e}", tr.objective), cell(s.tuned_u_crit), cell(closed_form), rows)};
+}
+
+// Every section of the page in order (the figures last).
+std::vector<PageSection> page_sections(const report::ReportData& d) {
+  std::vector<PageSection> out;
+  out.push_back(vessel_section(d));
+  if (!d.note_checks.empty()) out.push_back(note_section(d.note_checks));
+  out.push_back(eigenvalue_section(d));
+  if (d.nomoto) out.push_back(nomoto_section(*d.nomoto));
+  out.push_back(turn_section(d));
+  out.push_back(pivot_section(d.turns));
+  out.push_back(simulation_section(d.simulation));
+  if (d.tuning) out.push_back(tuning_section(*d.tuning));
+  return out;
+}
+
+std::string summary_line(const report::ReportData& d) {
+  const an::CriticalSpeedResult& c = d.critical.numeric;
+  std::string line = fmt::format("<b>Critical speed:</b> numerical {} m/s ({})", cell(c.u_crit),
+                                 esc(an::to_string(c.kind)));
+  if (d.vessel)
+    line += fmt::format(
+        ", eq. (24) {} m/s (note: {} m/s). The ship is directionally stable "
+        "below and unstable above it",
+        cell(d.critical.closed_form), cell(report::kNoteStatedCriticalSpeed));
+  return line + ".";
 }
 
 std::string figure_html(const Figure& f, const FigureOutput& fo, std::size_t number) {
@@ -196,27 +303,29 @@ std::string plot_notice(const ReportOptions& options, const RenderSummary& rende
 
 std::string report_html(const ReportPage& page) {
   const report::ReportData& d = page.data;
+  std::vector<PageSection> sections = page_sections(d);
   std::string figures;
   for (std::size_t i = 0; i < page.figures.size(); ++i)
     figures += figure_html(page.figures[i], page.render.figures[i], i + 1);
+  sections.push_back({"figs", "Figures", "<p>" + esc(page.render.message) + "</p>" + figures});
+  std::string contents, body;
+  for (std::size_t i = 0; i < sections.size(); ++i) {
+    const PageSection& sec = sections[i];
+    contents +=
+        fmt::format("{}<a href=\"#{}\">{}. {}</a>", i ? " · " : "", sec.id, i + 1, esc(sec.title));
+    body += fmt::format("<h2 id=\"{}\">{}. {}</h2>{}\n", sec.id, i + 1, esc(sec.title), sec.html);
+  }
+  const std::string form_line =
+      d.vessel ? "M. Marley, <i>Technical note: Maneuvering model of an idealized ship</i> (2020)"
+               : fmt::format("form <code>{}</code>", esc(d.info.form));
   return fill_template(embedded::kReportHtml,
-                       {{"name", esc(d.spec.name)},
-                        {"ucf", cell(d.critical.closed_form)},
-                        {"unum", cell(d.critical.numeric.u_crit)},
-                        {"note_u_crit", cell(report::kNoteStatedCriticalSpeed)},
+                       {{"name", esc(d.info.name)},
+                        {"form_line", form_line},
+                        {"summary", summary_line(d)},
                         {"plot_notice", plot_notice(page.options, page.render)},
                         {"warn_html", warnings_html(page.warnings)},
-                        {"vessel", vessel_html(d)},
-                        {"note_rows", note_rows(d.note_checks)},
-                        {"eig_rows", eigenvalue_rows(d.eigenvalues)},
-                        {"crit_report", esc(d.critical.numeric.brief_report())},
-                        {"rmax", cell(d.turns.r_max)},
-                        {"turn_rows", turn_rows(d.turns, d.critical.u_ref)},
-                        {"pivot_rows", pivot_rows(d.turns)},
-                        {"sim_html", simulation_html(d.simulation)},
-                        {"tune_html", tuning_html(d.tuning)},
-                        {"render_msg", esc(page.render.message)},
-                        {"fig_html", figures},
+                        {"contents", contents},
+                        {"sections", body},
                         {"version", esc(shipstab_version())},
                         {"cmd", esc(page.options.command_line)},
                         {"secs", fmt::format("{:.2f}", page.seconds)}});

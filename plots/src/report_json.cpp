@@ -6,7 +6,7 @@
 
 namespace shipstab::plots::detail {
 
-using nlohmann::json;
+using json = nlohmann::ordered_json;
 namespace an = shipstab::analysis;
 
 namespace {
@@ -27,22 +27,43 @@ json vec_json(const Vec3& v) {
 }
 
 json vessel_json(const report::ReportData& d) {
-  const VesselSpec& spec = d.spec;
-  const Vessel& vessel = d.vessel;
+  const report::ModelSection& m = d.info;
   json jv;
-  jv["name"] = spec.name;
-  jv["source"] = spec.source;
-  jv["drag_law"] = std::string(to_string(spec.drag_law));
-  jv["form"] = spec.is_idealized() ? "idealized" : "general";
-  for (const auto& key : parameter_names(spec))
-    jv["parameters"][key] = jnum(get_parameter(spec, key));
-  jv["mass_matrix"] = matrix_json(vessel.mass_matrix());
-  jv["rigid_body_mass"] = matrix_json(vessel.rigid_body_mass());
-  jv["added_mass"] = matrix_json(vessel.added_mass());
-  jv["linear_damping"] = matrix_json(vessel.linear_damping());
-  jv["quadratic_damping"] = vec_json(vessel.quadratic_damping());
-  jv["cubic_damping"] = vec_json(vessel.cubic_damping());
+  jv["name"] = m.name;
+  jv["source"] = m.source;
+  jv["form"] = m.form;
+  jv["length"] = m.length;
+  jv["design_speed"] = jopt(m.design_speed);
+  jv["scale"] = m.scale;
+  jv["inputs"] = m.inputs;
+  jv["parameters"] = json::object();
+  for (const auto& p : m.parameters) jv["parameters"][p.key] = jnum(p.value);
+  jv["units"] = json::object();
+  for (const auto& p : m.parameters) jv["units"][p.key] = p.unit;
+  jv["mass_matrix"] = matrix_json(d.model->mass_matrix());
+  if (d.vessel) {
+    const Vessel& vessel = *d.vessel;
+    jv["drag_law"] = std::string(to_string(d.spec->drag_law));
+    jv["rigid_body_mass"] = matrix_json(vessel.rigid_body_mass());
+    jv["added_mass"] = matrix_json(vessel.added_mass());
+    jv["linear_damping"] = matrix_json(vessel.linear_damping());
+    jv["quadratic_damping"] = vec_json(vessel.quadratic_damping());
+    jv["cubic_damping"] = vec_json(vessel.cubic_damping());
+  }
   return jv;
+}
+
+json nomoto_json(const report::NomotoSection& n) {
+  const an::NomotoResult& r = n.result;
+  return {{"u", r.nu(0)},
+          {"K", jnum(r.K)},
+          {"T1", jnum(r.T1)},
+          {"T2", jnum(r.T2)},
+          {"T3", jnum(r.T3)},
+          {"T", jnum(r.T)},
+          {"stability_criterion_prime", jnum(r.stability_criterion_prime)},
+          {"stable", r.stable},
+          {"status", r.status}};
 }
 
 json critical_speed_json(const report::CriticalSpeedSection& c) {
@@ -51,7 +72,7 @@ json critical_speed_json(const report::CriticalSpeedSection& c) {
           {"kind", std::string(an::to_string(crit.kind))},
           {"numeric", jopt(crit.u_crit)},
           {"closed_form", jopt(c.closed_form)},
-          {"note_stated", report::kNoteStatedCriticalSpeed},
+          {"note_stated", jnum(report::kNoteStatedCriticalSpeed)},
           {"iterations", crit.iterations},
           {"evaluations", crit.evaluations},
           {"residual", jnum(crit.residual)},
@@ -127,8 +148,16 @@ json steady_turns_json(const report::TurnSection& turns) {
     jb["points"] = br.points.size();
     jb["r_range"] = {-turns.r_max, turns.r_max};
     jb["stable_points"] = t.stable_points;
+    jb["input"] = t.curve.input;
+    jb["input_unit"] = t.curve.input_unit;
     jb["folds"] = json::array();
     for (const auto& f : br.folds) jb["folds"].push_back(fold_json(f));
+    if (br.general)
+      jb["fold_values"] = [&] {
+        json v = json::array();
+        for (const auto& f : br.folds) v.push_back(f.value);
+        return v;
+      }();
     jb["loop_width"] = jopt(br.loop_width);
     jb["straight_max_real"] = t.straight_max_real;
     out.push_back(jb);
@@ -140,7 +169,7 @@ json pivot_json(const report::TurnSection& turns) {
   json out = json::array();
   for (const auto& t : turns.speeds)
     out.push_back({{"u", t.u},
-                   {"eq27", t.curve.linear_pivot},
+                   {"eq27", jnum(t.curve.linear_pivot)},
                    {"r", t.small_r},
                    {"steady_turn", jnum(t.small_r_pivot)},
                    {"status", std::string(an::to_string(t.small_r_status))}});
@@ -152,6 +181,7 @@ json simulation_json(const report::SimulationSection& s) {
   js["scenario"] = s.scenario.name;
   if (!s.run) {
     js["status"] = "not run";
+    js["message"] = s.skipped;
     return js;
   }
   const SimulationResult& res = s.result;
@@ -234,8 +264,9 @@ json report_json(const ReportPage& page) {
   if (d.stability_map) j["stability_map"] = stability_map_json(*d.stability_map);
   j["steady_turns"] = steady_turns_json(d.turns);
   j["pivot"] = pivot_json(d.turns);
+  if (d.nomoto) j["nomoto"] = nomoto_json(*d.nomoto);
   j["simulation"] = simulation_json(d.simulation);
-  j["tuning"] = tuning_json(d.tuning);
+  if (d.tuning) j["tuning"] = tuning_json(*d.tuning);
   j["gnuplot"] = gnuplot_json(page.render, page.options.plots);
   j["figures"] = figures_json(page.figures, page.render);
   j["warnings"] = page.warnings;

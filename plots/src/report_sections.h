@@ -31,7 +31,7 @@ std::string simulation_csv(const SimulationResult& result);
 /// steady_turns.csv: every point of every branch.
 std::string steady_turns_csv(const report::TurnSection& turns);
 
-nlohmann::json report_json(const ReportPage& page);
+nlohmann::ordered_json report_json(const ReportPage& page);
 std::string report_html(const ReportPage& page);
 
 }  // namespace shipstab::plots::detail

@@ -6,9 +6,11 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "shipstab/analysis/pivot.h"
 #include "shipstab/analysis/sweep.h"
+#include "shipstab/analysis/trim.h"
 #include "shipstab/report/embedded/note_example_toml.h"
 #include "shipstab/scenario.h"
 
@@ -40,8 +42,10 @@ struct Log {
   }
 };
 
-// Eigenvalues about straight motion over u0 in [u_lo, u_hi] (n speeds) by analysis::sweep.
-EigenSweep eigen_sweep(const VesselSpec& spec, double u_lo, double u_hi, long n) {
+// Eigenvalues about straight motion over u0 in [u_lo, u_hi] (n speeds) by analysis::sweep: of
+// the spec for a matrix vessel (as `shipstab sweep` runs it), else of the model.
+EigenSweep eigen_sweep(const Model& model, const std::optional<VesselSpec>& spec, double u_lo,
+                       double u_hi, long n) {
   an::SweepOptions o;
   o.u_min = u_lo;
   o.u_max = u_hi;
@@ -49,7 +53,8 @@ EigenSweep eigen_sweep(const VesselSpec& spec, double u_lo, double u_hi, long n)
   o.subsystem = an::Subsystem::kSwayYaw;
   EigenSweep s;
   const auto count = static_cast<std::size_t>(an::eigenvalue_count(o.subsystem));
-  for (const an::SweepPoint& p : an::sweep(spec, o)) {  // descending real part per point
+  const auto points = spec ? an::sweep(*spec, o) : an::sweep(model, o);
+  for (const an::SweepPoint& p : points) {  // descending real part per point
     s.u0.push_back(p.u0);
     s.eigenvalues.emplace_back(p.eigenvalues.begin(),
                                p.eigenvalues.begin() + static_cast<std::ptrdiff_t>(count));
@@ -57,17 +62,36 @@ EigenSweep eigen_sweep(const VesselSpec& spec, double u_lo, double u_hi, long n)
   }
   return s;
 }
+EigenSweep eigen_sweep(const ReportData& d, double u_lo, double u_hi, long n) {
+  return eigen_sweep(*d.model, d.spec, u_lo, u_hi, n);
+}
 
 // The speed axis of every speed sweep of the report: (0, u_max].
 constexpr double kSweepUMin = 0.05;
 constexpr long kSweepN = 160;
 
-CriticalSpeedSection critical_speed_section(const Vessel& vessel, const Log& log) {
+// The critical-speed search range: the default (0.01, 20) m/s for matrix vessels; around the
+// design speed for the other forms (their trims need a propeller within its range).
+an::CriticalSpeedOptions critical_speed_options(const Model& model) {
+  an::CriticalSpeedOptions o;
+  if (const auto u_d = model.design_speed()) {
+    o.u_min = 0.25 * *u_d;
+    o.u_max = 2.0 * *u_d;
+  }
+  return o;
+}
+
+CriticalSpeedSection critical_speed_section(const ReportData& d, const Log& log) {
   CriticalSpeedSection c;
-  c.numeric = an::critical_speed(vessel);
-  c.closed_form = an::critical_speed_closed_form(vessel);
-  if (!c.numeric.usable()) log.warn("critical speed: " + c.numeric.brief_report());
-  if (c.numeric.usable() && c.numeric.u_crit) {
+  c.numeric = an::critical_speed(*d.model, critical_speed_options(*d.model));
+  if (d.vessel) c.closed_form = an::critical_speed_closed_form(*d.vessel);
+  // "Stable (unstable) at every speed" of a speed-scaled model is an answer, not a failure.
+  const bool every_speed = c.numeric.kind == an::CrossingKind::kStableAtEverySpeed ||
+                           c.numeric.kind == an::CrossingKind::kUnstableAtEverySpeed;
+  if (!c.numeric.usable() && !every_speed) log.warn("critical speed: " + c.numeric.brief_report());
+  if (const auto u_d = d.model->design_speed()) {
+    c.u_ref = *u_d;
+  } else if (c.numeric.usable() && c.numeric.u_crit) {
     c.u_ref = *c.numeric.u_crit;
   } else if (c.closed_form) {
     c.u_ref = *c.closed_form;
@@ -81,12 +105,32 @@ CriticalSpeedSection critical_speed_section(const Vessel& vessel, const Log& log
   return c;
 }
 
+ModelSection model_section(const Model& model) {
+  ModelSection m{std::string(model.name()),
+                 std::string(model.form()),
+                 std::string(model.source()),
+                 model.length(),
+                 model.design_speed(),
+                 model.scale(),
+                 {},
+                 {}};
+  for (const auto& in : model.inputs()) m.inputs.emplace_back(in.name);
+  for (const auto& e : model.parameters().entries())
+    m.parameters.push_back({e.key, e.unit, model.get(e.key)});
+  return m;
+}
+
 std::vector<EigenvalueRow> eigenvalue_rows(const ReportData& d) {
+  const double u_ref = d.critical.u_ref;
+  const std::vector<double> speeds =
+      d.vessel ? std::vector<double>{2.0, 4.0, u_ref, 6.0}
+               : std::vector<double>{0.5 * u_ref, 0.8 * u_ref, u_ref, 1.2 * u_ref};
   std::vector<EigenvalueRow> rows;
-  for (const double u0 : {2.0, 4.0, d.critical.u_ref, 6.0}) {
-    const EigenSweep at = eigen_sweep(d.spec, u0, u0, 1);
-    rows.push_back(EigenvalueRow{u0, an::sway_yaw_eigenvalues_closed_form(d.vessel, u0),
-                                 at.eigenvalues.front(), at.max_real.front()});
+  for (const double u0 : speeds) {
+    const EigenSweep at = eigen_sweep(d, u0, u0, 1);
+    rows.push_back(EigenvalueRow{
+        u0, d.vessel ? an::sway_yaw_eigenvalues_closed_form(*d.vessel, u0) : std::nullopt,
+        at.eigenvalues.front(), at.max_real.front()});
   }
   return rows;
 }
@@ -95,9 +139,10 @@ std::vector<EigenvalueRow> eigenvalue_rows(const ReportData& d) {
 // the model against the note), and the critical speed.
 std::vector<NoteCheck> note_checks(const ReportData& d) {
   std::vector<NoteCheck> out;
-  const Vessel& vessel = d.vessel;
-  if (d.spec.is_idealized()) {
-    const auto& in = std::get<IdealizedShipInputs>(d.spec.inputs);
+  if (!d.vessel) return out;  // the note's closed forms are of the matrix vessel
+  const Vessel& vessel = *d.vessel;
+  if (d.spec->is_idealized()) {
+    const auto& in = std::get<IdealizedShipInputs>(d.spec->inputs);
     const double L = in.length, B = in.breadth_ratio * L, D = in.draft_ratio * L;
     const double rho = in.density;
     const double m = L * B * D * rho, lr = in.inertia_radius_ratio * L;
@@ -134,10 +179,14 @@ std::vector<NoteCheck> note_checks(const ReportData& d) {
 
 EigenSweepSection eigen_sweep_section(const ReportData& d) {
   EigenSweepSection s;
-  s.u_max = std::max(8.0, 1.6 * d.critical.u_ref);
-  s.sweep = eigen_sweep(d.spec, kSweepUMin, s.u_max, kSweepN);
+  // Matrix vessels: (0, max(8, 1.6 u_ref)]; other forms: [0.2, 1.6] u_ref around their design
+  // speed (their trims need the propeller within its range).
+  const double u_min = d.vessel ? kSweepUMin : 0.2 * d.critical.u_ref;
+  s.u_max = d.vessel ? std::max(8.0, 1.6 * d.critical.u_ref) : 1.6 * d.critical.u_ref;
+  s.sweep = eigen_sweep(d, u_min, s.u_max, kSweepN);
+  if (!d.vessel) return s;
   for (const double u0 : s.sweep.u0) {
-    const auto cf = an::sway_yaw_eigenvalues_closed_form(d.vessel, u0);
+    const auto cf = an::sway_yaw_eigenvalues_closed_form(*d.vessel, u0);
     if (!cf) {
       s.closed_form_max_real.clear();
       break;
@@ -157,7 +206,7 @@ double a22_ratio_threshold(const Vessel& vessel, double a11_ratio, double u0) {
 }
 
 StabilityMapSection stability_map_section(const ReportData& d) {
-  const auto& in = std::get<IdealizedShipInputs>(d.spec.inputs);
+  const auto& in = std::get<IdealizedShipInputs>(d.spec->inputs);
   StabilityMapSection s;
   StabilityMap& map = s.map;
   map.vessel_a22_ratio = in.a22_ratio;
@@ -171,19 +220,19 @@ StabilityMapSection stability_map_section(const ReportData& d) {
   so.subsystem = an::Subsystem::kSwayYaw;
   so.parameters = {an::ParameterAxis{"added_mass.a22_ratio", a_lo, a_hi, na}};
   // Grid order of sweep.h: the a22/m axis outer, u0 inner = the map's row-major layout.
-  const auto points = an::sweep(d.spec, so);
+  const auto points = an::sweep(*d.spec, so);
   s.sweep_points = points.size();
   for (long i = 0; i < nu; ++i) map.u0.push_back(an::grid_value(u_lo, u_hi, nu, i));
   for (long j = 0; j < na; ++j) map.a22_ratio.push_back(an::grid_value(a_lo, a_hi, na, j));
   for (const auto& pt : points) map.max_real.push_back(pt.max_real);
   for (const double u0 : map.u0) {
-    const double t = a22_ratio_threshold(d.vessel, in.a11_ratio, u0);
+    const double t = a22_ratio_threshold(*d.vessel, in.a11_ratio, u0);
     s.threshold_closed_form.push_back(t);
     map.threshold_closed_form.push_back(t > a_hi ? kNaN : t);
   }
   // The numerical threshold: analysis::critical_speed of the vessel at each a22/m row.
   for (const double ratio : map.a22_ratio) {
-    VesselSpec sj = d.spec;
+    VesselSpec sj = *d.spec;
     set_parameter(sj, "added_mass.a22_ratio", ratio);
     const auto cj = an::critical_speed(Vessel(sj));
     const double uc = cj.usable() && cj.u_crit ? *cj.u_crit : kNaN;
@@ -193,21 +242,33 @@ StabilityMapSection stability_map_section(const ReportData& d) {
   return s;
 }
 
-// The steady-turn branch at fixed surge speed u by pseudo-arclength continuation, |r| <= r_max.
-an::BranchResult turn_branch(const Vessel& v, double u, double r_max) {
+// The steady-turn branch at fixed surge speed u by pseudo-arclength continuation, |r| <= r_max:
+// in F_r for the matrix vessel; in δ for a model with a rudder (the spiral curve, every other
+// input held at the straight trim at u), over the rudder's range.
+an::BranchResult turn_branch(const Model& model, double u, double r_max) {
   an::BranchOptions o;
   o.mode = an::BranchMode::kFixedSpeed;
   o.u = u;
   o.r_max = r_max;
   o.initial_step = 0.004;  // [-] scaled arclength: smooth curves for the figure
   o.max_step = 0.004;      // (defaults 0.02, 0.1)
-  return an::continue_branch(v, Current{}, o);
+  if (const auto rudder = model.rudder()) {
+    o.input = "delta";
+    o.from = -rudder->max_angle;
+    o.to = rudder->max_angle;
+    o.initial_step = 0.01;
+    o.max_step = 0.02;
+  }
+  return an::continue_branch(model, Current{}, o);
 }
 
-TurnBranch to_turn_branch(const Vessel& v, double u, const an::BranchResult& br) {
+TurnBranch to_turn_branch(const ReportData& d, double u, const an::BranchResult& br) {
   TurnBranch b;
   b.u = u;
-  b.linear_pivot = an::pivot_point_linear(v, u);
+  b.input = br.input;
+  b.input_index = d.model->input_index(br.input, "report");
+  b.input_unit = std::string(d.model->inputs()[static_cast<std::size_t>(b.input_index)].unit);
+  b.linear_pivot = d.vessel ? an::pivot_point_linear(*d.vessel, u) : kNaN;
   // The located folds are inserted into the curve at their arclength, so it passes through them.
   std::size_t k = 0;
   for (const auto& p : br.points) {
@@ -222,13 +283,13 @@ TurnBranch to_turn_branch(const Vessel& v, double u, const an::BranchResult& br)
 
 // Pivot point of the steady turns at u for r in [−r_max, r_max] \ {0} (n per side), by
 // analysis::pivot_along_turns.
-PivotCurve pivot_curve(const Vessel& v, double u, double r_max, int n, const Log& log) {
+PivotCurve pivot_curve(const ReportData& d, double u, double r_max, int n, const Log& log) {
   PivotCurve c;
   c.u = u;
-  c.linear_pivot = an::pivot_point_linear(v, u);
+  c.linear_pivot = d.vessel ? an::pivot_point_linear(*d.vessel, u) : kNaN;
   std::string problem;
   for (const double side : {-1.0, 1.0}) {
-    const auto fam = an::pivot_along_turns(v, Current{}, u, side * r_max, n);
+    const auto fam = an::pivot_along_turns(*d.model, Current{}, u, side * r_max, n);
     if (!fam.usable())
       problem = fmt::format("pivot point along steady turns, u = {} m/s: {}", u, fam.message);
     if (side < 0)
@@ -242,11 +303,11 @@ PivotCurve pivot_curve(const Vessel& v, double u, double r_max, int n, const Log
 
 // Branches at every turn speed over |r| <= r_max (analysis::continue_branch), then zoomed on
 // the hysteresis loop (3x the largest fold yaw rate) when there are folds; sets r_max.
-std::vector<an::BranchResult> turn_branches(const Vessel& vessel, const std::vector<double>& speeds,
+std::vector<an::BranchResult> turn_branches(const Model& model, const std::vector<double>& speeds,
                                             double& r_max) {
   auto run = [&](double rm) {
     std::vector<an::BranchResult> out;
-    for (const double u : speeds) out.push_back(turn_branch(vessel, u, rm));
+    for (const double u : speeds) out.push_back(turn_branch(model, u, rm));
     return out;
   };
   std::vector<an::BranchResult> results = run(r_max);
@@ -260,21 +321,25 @@ std::vector<an::BranchResult> turn_branches(const Vessel& vessel, const std::vec
   return results;
 }
 
-TurnSpeed turn_speed(const Vessel& vessel, double u, an::BranchResult br, double r_max,
+TurnSpeed turn_speed(const ReportData& d, double u, an::BranchResult br, double r_max,
                      const Log& log) {
   TurnSpeed t;
   t.u = u;
   if (!br.usable()) log.warn(fmt::format("branch at u = {} m/s: {}", u, br.brief_report()));
-  t.curve = to_turn_branch(vessel, u, br);
+  t.curve = to_turn_branch(d, u, br);
   t.branch = std::move(br);
-  for (const auto& e : t.curve.points)
+  double r_reached = 0.0;
+  for (const auto& e : t.curve.points) {
     t.stable_points += e.stability_sway_yaw == an::Stability::kStable;
-  t.straight_max_real = an::max_real_eigenvalue(vessel, u, an::Subsystem::kSwayYaw);
-  // Pivot point: the curve x_p(r) for the figure, and the check at small r, where eq. (27)
-  // is the r → 0 limit (analysis::pivot_along_turns with n = 1: r = 1e-6 rad/s).
-  t.pivot = pivot_curve(vessel, u, r_max, 80, log);
+    r_reached = std::max(r_reached, std::abs(e.nu(2)));
+  }
+  t.straight_max_real = an::max_real_eigenvalue(*d.model, u, an::Subsystem::kSwayYaw);
+  // Pivot point: the curve x_p(r) for the figure (over the yaw rates the branch reached), and
+  // the check at small r, where eq. (27) is the r → 0 limit (analysis::pivot_along_turns with
+  // n = 1: r = 1e-6 rad/s).
+  t.pivot = pivot_curve(d, u, d.vessel ? r_max : 0.9 * r_reached, 80, log);
   t.small_r = 1e-6;
-  const auto small = an::pivot_along_turns(vessel, Current{}, u, t.small_r, 1);
+  const auto small = an::pivot_along_turns(*d.model, Current{}, u, t.small_r, 1);
   t.small_r_pivot = small.usable() && !small.points.empty() ? small.points[0].x_p : kNaN;
   t.small_r_status = small.status;
   return t;
@@ -282,18 +347,57 @@ TurnSpeed turn_speed(const Vessel& vessel, double u, an::BranchResult br, double
 
 TurnSection turn_section(ReportData& d, const Log& log) {
   const double u_ref = d.critical.u_ref;
-  const std::vector<double> speeds = {0.5 * u_ref, 0.8 * u_ref, 1.15 * u_ref, 1.4 * u_ref};
+  // Matrix vessels: four speeds around u_crit, branches in F_r; a model with a rudder: its
+  // spiral curve r(δ) at u_ref.
+  const std::vector<double> speeds =
+      d.vessel ? std::vector<double>{0.5 * u_ref, 0.8 * u_ref, 1.15 * u_ref, 1.4 * u_ref}
+               : std::vector<double>{u_ref};
   TurnSection s;
-  s.r_max = 0.6 * d.eigen_sweep.u_max / d.vessel.length();  // r L / u = 0.6 at u_max
-  std::vector<an::BranchResult> branches = turn_branches(d.vessel, speeds, s.r_max);
+  // r L / u = 0.6 at u_max (matrix vessels); a rudder's branch ends at its range: r L / u ≤ 2.
+  s.r_max =
+      d.vessel ? 0.6 * d.eigen_sweep.u_max / d.model->length() : 2.0 * u_ref / d.model->length();
+  std::vector<an::BranchResult> branches = turn_branches(*d.model, speeds, s.r_max);
   for (std::size_t k = 0; k < speeds.size(); ++k) {
-    const TurnSpeed& t = s.speeds.emplace_back(
-        turn_speed(d.vessel, speeds[k], std::move(branches[k]), s.r_max, log));
-    d.note_checks.push_back({fmt::format("pivot point x_p at u = {:.3g} m/s, small r", t.u),
-                             "eq. (27)", t.curve.linear_pivot, t.small_r_pivot, "m",
-                             "steady turn at r = 1e-6 rad/s (eq. 27 is the r → 0 limit)"});
+    const TurnSpeed& t =
+        s.speeds.emplace_back(turn_speed(d, speeds[k], std::move(branches[k]), s.r_max, log));
+    if (d.vessel)
+      d.note_checks.push_back({fmt::format("pivot point x_p at u = {:.3g} m/s, small r", t.u),
+                               "eq. (27)", t.curve.linear_pivot, t.small_r_pivot, "m",
+                               "steady turn at r = 1e-6 rad/s (eq. 27 is the r → 0 limit)"});
   }
   return s;
+}
+
+// A 10° rudder step (beyond the straight-course offset δ0) from straight motion at u_ref, for a
+// model with a rudder: two ship lengths of travel straight, then the step, 40 lengths in all.
+std::optional<Scenario> rudder_step_scenario(ReportData& d, const Log& log) {
+  const Model& model = *d.model;
+  const auto rudder = model.rudder();
+  if (!rudder) return std::nullopt;
+  const double u = d.critical.u_ref;
+  const an::TrimResult trim = an::trim_straight(model, u);
+  if (!trim.usable()) {
+    d.simulation.skipped = "straight trim at u_ref failed: " + trim.brief_report();
+    log.warn("rudder-step simulation: " + d.simulation.skipped);
+    return std::nullopt;
+  }
+  const int i_delta = model.input_index("delta", "report");
+  const double delta0 = trim.input(i_delta);
+  const double step = std::min(delta0 + 10.0 * std::numbers::pi / 180.0, rudder->max_angle);
+  const double l_over_u = model.length() / u;
+  Scenario sc;
+  sc.name = fmt::format("rudder step to {:.3g}° (δ0 = {:.3g}°) from straight motion at {:.4g} m/s",
+                        step * 180.0 / std::numbers::pi, delta0 * 180.0 / std::numbers::pi, u);
+  sc.input.nu0 = trim.nu;
+  sc.input.rudder = InputSchedule{delta0, {{2.0 * l_over_u, step}}};
+  if (const auto i_n = model.find_input("n"))
+    sc.input.propeller = InputSchedule{trim.input(*i_n), {}};
+  for (int k = 0; k < 3; ++k)
+    sc.input.force.initial(k) =
+        trim.input(model.input_index(std::array{"F_u", "F_v", "F_r"}[k], "report"));
+  sc.options.duration = 40.0 * l_over_u;
+  sc.options.output_interval = sc.options.duration / 800.0;
+  return sc;
 }
 
 SimulationSection simulation_section(const ReportData& d, const Scenario& scenario,
@@ -303,13 +407,14 @@ SimulationSection simulation_section(const ReportData& d, const Scenario& scenar
   const an::CriticalSpeedResult& crit = d.critical.numeric;
   const std::optional<double> u_crit =
       crit.usable() && crit.u_crit ? crit.u_crit : std::optional<double>{};
-  s.run = apply_scenario_flags(d.vessel, u_crit, s.scenario);
-  s.clip_x_p = 3 * d.vessel.length();
+  s.run = d.vessel ? apply_scenario_flags(*d.vessel, u_crit, s.scenario) : true;
+  s.clip_x_p = 3 * d.model->length();
   if (!s.run) {
-    log.warn("simulation: start_at_critical_speed but no critical speed");
+    s.skipped = "start_at_critical_speed but no critical speed";
+    log.warn("simulation: " + s.skipped);
     return s;
   }
-  s.result = simulate(d.vessel, s.scenario.input, s.scenario.options);
+  s.result = simulate(*d.model, s.scenario.input, s.scenario.options);
   if (!s.result.ok()) log.warn("simulation: " + s.result.brief_report());
   return s;
 }
@@ -319,14 +424,14 @@ TuningSection tuning_section(const ReportData& d, double target, const Log& log)
   s.target_u_crit = target;
   an::TuneTargets targets;
   targets.critical_speed = an::CriticalSpeedTarget{target, 1.0};
-  s.result = an::tune(d.spec, {an::FreeParameter{"a22"}}, targets, tune_options());
+  s.result = an::tune(*d.spec, {an::FreeParameter{"a22"}}, targets, tune_options());
   if (s.result.status != an::TuneStatus::kInvalid) {
     try {
       const Vessel tv(s.result.spec);
       const auto tc = an::critical_speed(tv);
       if (tc.usable()) s.tuned_u_crit = tc.u_crit;
       s.tuned_u_crit_closed_form = an::critical_speed_closed_form(tv);
-      s.tuned_sweep = eigen_sweep(s.result.spec, kSweepUMin, d.eigen_sweep.u_max, kSweepN);
+      s.tuned_sweep = eigen_sweep(tv, s.result.spec, kSweepUMin, d.eigen_sweep.u_max, kSweepN);
       s.tuned_vessel_valid = true;
     } catch (const InvalidInput& e) {
       log.warn(std::string("tuned vessel invalid: ") + e.what());
@@ -362,33 +467,65 @@ Scenario note_example_scenario() {
                         "data/scenarios/note_example.toml (built into shipstab)");
 }
 
-ReportData compute_report_data(const VesselSpec& spec, const ReportDataOptions& options) {
+ReportData compute_report_data(std::shared_ptr<const Model> model,
+                               const ReportDataOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   if (const auto why = invalid_options(options)) throw InvalidInput(*why);
-  ReportData d{spec, Vessel(spec)};
+  if (!model) throw InvalidInput("report: no model");
+  ReportData d;
+  d.model = std::move(model);
+  d.info = model_section(*d.model);
+  if (const auto* v = dynamic_cast<const Vessel*>(d.model.get())) {
+    d.spec = v->spec();
+    d.vessel = *v;
+  } else if (options.scenario &&
+             (options.scenario->start_at_critical_speed || options.scenario->hold_surge_speed)) {
+    throw InvalidInput(fmt::format(
+        "scenario: start_at_critical_speed and hold_surge_speed apply to matrix vessels only "
+        "(this model's form is '{}')",
+        d.model->form()));
+  }
   const Log log{options, d.warnings};
   log.progress("vessel parameters");
   log.progress("critical speed and eigenvalues");
-  d.critical = critical_speed_section(d.vessel, log);
+  d.critical = critical_speed_section(d, log);
   d.eigenvalues = eigenvalue_rows(d);
   d.note_checks = note_checks(d);
   log.progress("eigenvalue sweep");
   d.eigen_sweep = eigen_sweep_section(d);
-  if (spec.is_idealized()) {
+  if (d.spec && d.spec->is_idealized()) {
     log.progress("stability map u0 x a22/m");
     d.stability_map = stability_map_section(d);
   } else {
-    log.warn("stability map over a22/m: only for the idealized ship (general vessel given)");
+    log.warn(fmt::format("stability map over a22/m: only for the idealized ship ({} vessel given)",
+                         d.model->form()));
   }
-  log.progress("steady-turn branches and pivot point");
+  if (d.model->find_input("delta")) {
+    log.progress("Nomoto indices");
+    d.nomoto = NomotoSection{d.critical.u_ref, an::nomoto(*d.model, d.critical.u_ref)};
+    if (d.nomoto->result.status != "ok") log.warn("Nomoto indices: " + d.nomoto->result.status);
+  }
+  log.progress(d.vessel ? "steady-turn branches and pivot point"
+                        : "spiral curve r(delta) by continuation and pivot point");
   d.turns = turn_section(d, log);
   log.progress("example simulation");
-  d.simulation =
-      simulation_section(d, options.scenario ? *options.scenario : note_example_scenario(), log);
-  log.progress(fmt::format("tuning a22 for u_crit = {} m/s (NLopt)", options.tune_target_u_crit));
-  d.tuning = tuning_section(d, options.tune_target_u_crit, log);
+  std::optional<Scenario> scenario = options.scenario;
+  if (!scenario) scenario = d.vessel ? note_example_scenario() : rudder_step_scenario(d, log);
+  if (scenario)
+    d.simulation = simulation_section(d, *scenario, log);
+  else if (d.simulation.skipped.empty())
+    d.simulation.skipped = "no example for a model without a rudder that is not a matrix vessel";
+  if (d.vessel) {
+    log.progress(fmt::format("tuning a22 for u_crit = {} m/s (NLopt)", options.tune_target_u_crit));
+    d.tuning = tuning_section(d, options.tune_target_u_crit, log);
+  }
   d.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return d;
+}
+
+ReportData compute_report_data(const VesselSpec& spec, const ReportDataOptions& options) {
+  if (const auto why = invalid_options(options)) throw InvalidInput(*why);
+  return compute_report_data(std::make_shared<const Vessel>(spec), options);
 }
 
 }  // namespace shipstab::report

@@ -474,3 +474,29 @@ TEST(ReportCliModes, ControlCharactersOfTheVesselNameDoNotReachThePage) {
   fs::remove_all(dir);
   fs::remove_all(base);
 }
+
+// `report --vessel` on the shipped published ships (any model form): exit 0, the page and a
+// report.json naming the form, with the Nomoto indices and the spiral curve's input.
+TEST(ReportCliModes, PublishedShipsGetAReport) {
+  for (const char* file : {"mariner.toml", "kvlcc2_l7.toml"}) {
+    const fs::path dir = fresh(std::string("published-") + file);
+    const CliRun r = run_cli(std::string("report --no-plots --vessel '") + SHIPSTAB_SOURCE_DIR +
+                             "/data/vessels/" + file + "' --out-dir " + dir.string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(read_all(dir / "report.json"));
+    EXPECT_EQ(j["vessel"]["form"], std::string(file) == "mariner.toml" ? "abkowitz" : "mmg");
+    EXPECT_TRUE(j.contains("nomoto"));
+    EXPECT_FALSE(j.contains("tuning"));
+    EXPECT_FALSE(j.contains("stability_map"));
+    EXPECT_EQ(j["steady_turns"][0]["input"], "delta");
+    EXPECT_GT(j["nomoto"]["K"].get<double>(), 0.0);
+    const std::string html = read_all(dir / "index.html");
+    EXPECT_NE(html.find("Nomoto indices"), std::string::npos);
+    EXPECT_NE(html.find("Spiral curve by continuation"), std::string::npos);
+    EXPECT_EQ(html.find("The note's numbers"), std::string::npos);
+    EXPECT_EQ(read_all(dir / "steady_turns.csv")
+                  .rfind("u,r,v,F_u,F_r,x_p,max_real_sway_yaw,stable_sway_yaw,delta\n", 0),
+              0u);
+    fs::remove_all(dir);
+  }
+}

@@ -106,8 +106,8 @@ TEST_F(WriteReport, ReplacesAnOldReportAndKeepsOtherFiles) {
 
 TEST_F(WriteReport, UntrustedTextIsEscapedInThePage) {
   report::ReportData d = *data_;
-  d.spec.name = "evil\x01\x1b[31m<script>alert(1)</script>\x7f\r";
-  d.spec.source = "a & b \"quoted\"";
+  d.info.name = "evil\x01\x1b[31m<script>alert(1)</script>\x7f\r";
+  d.info.source = "a & b \"quoted\"";
   const fs::path base = fresh_base("escape");
   plots::ReportOptions o = no_plots(base / "report");
   o.command_line = "shipstab report --set name=<b>\x02";
@@ -124,6 +124,6 @@ TEST_F(WriteReport, UntrustedTextIsEscapedInThePage) {
   EXPECT_NE(html.find("a &amp; b &quot;quoted&quot;"), std::string::npos);
   // report.json keeps the name exactly (JSON escapes it).
   const auto j = nlohmann::json::parse(read_all(base / "report" / "report.json"));
-  EXPECT_EQ(j["vessel"]["name"], d.spec.name);
+  EXPECT_EQ(j["vessel"]["name"], d.info.name);
   fs::remove_all(base);
 }

@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <limits>
 
+#include "shipstab/model/registry.h"
+
 namespace fs = std::filesystem;
 using namespace shipstab;
 namespace an = shipstab::analysis;
@@ -87,4 +89,83 @@ TEST(ReportData, VesselWithoutCriticalSpeedIsReportedNotInvented) {
   EXPECT_EQ(d.eigenvalues[2].u0, d.critical.u_ref);
   ASSERT_EQ(d.turns.speeds.size(), 4u);
   for (const auto& t : d.turns.speeds) EXPECT_LT(t.straight_max_real, 0.0) << t.u;
+}
+
+namespace {
+std::shared_ptr<const Model> shipped(const char* name) {
+  return load_model(std::string(SHIPSTAB_SOURCE_DIR) + "/data/vessels/" + name);
+}
+// r at rudder angle delta on a branch ordered by arclength, by linear interpolation between the
+// two points that bracket delta (the branch of a stable ship is monotone in δ).
+double r_on_branch(const report::TurnBranch& b, double delta) {
+  for (std::size_t k = 1; k < b.points.size(); ++k) {
+    const double d0 = b.points[k - 1].input(b.input_index), d1 = b.points[k].input(b.input_index);
+    if ((d0 - delta) * (d1 - delta) <= 0.0 && d0 != d1) {
+      const double w = (delta - d0) / (d1 - d0);
+      return (1 - w) * b.points[k - 1].nu(2) + w * b.points[k].nu(2);
+    }
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+}  // namespace
+
+// The report on a model that is not a matrix vessel (the Mariner, Abkowitz form): no note
+// checks, no a22 map, no tuning; the Nomoto indices at the design speed, the spiral curve by
+// continuation, and a rudder-step simulation whose settled yaw rate lies on that curve.
+TEST(ReportData, AbkowitzMarinerReportHasItsOwnSections) {
+  const auto model = shipped("mariner.toml");
+  const report::ReportData d = report::compute_report_data(model);
+  EXPECT_EQ(d.info.form, "abkowitz");
+  EXPECT_FALSE(d.spec.has_value());
+  EXPECT_FALSE(d.vessel.has_value());
+  EXPECT_TRUE(d.note_checks.empty());
+  EXPECT_FALSE(d.stability_map.has_value());
+  EXPECT_FALSE(d.tuning.has_value());
+  ASSERT_TRUE(d.info.design_speed.has_value());
+  EXPECT_EQ(d.critical.u_ref, 7.7175);
+  EXPECT_EQ(d.info.parameters.size(), model->parameters().entries().size());
+  // A speed-scaled model's straight-motion stability does not change with speed.
+  EXPECT_EQ(d.critical.numeric.kind, an::CrossingKind::kStableAtEverySpeed)
+      << d.critical.numeric.brief_report();
+  // Nomoto at the trimmed design speed: within 0.05 % of K = 0.18499 1/s, T1 = 117.98 s.
+  ASSERT_TRUE(d.nomoto.has_value());
+  EXPECT_NEAR(d.nomoto->result.K, 0.18499, 0.0005 * 0.18499);
+  EXPECT_NEAR(d.nomoto->result.T1, 117.98, 0.0005 * 117.98);
+  // The spiral curve: one speed, continued in delta, stable (C > 0: no folds).
+  ASSERT_EQ(d.turns.speeds.size(), 1u);
+  const report::TurnSpeed& t = d.turns.speeds.front();
+  EXPECT_EQ(t.curve.input, "delta");
+  EXPECT_EQ(t.curve.input_unit, "rad");
+  EXPECT_TRUE(t.branch.usable()) << t.branch.brief_report();
+  EXPECT_TRUE(t.curve.folds.empty());
+  EXPECT_GT(t.curve.points.size(), 20u);
+  EXPECT_TRUE(std::isnan(t.curve.linear_pivot));  // eq. (27) is the matrix ship's
+  for (const auto& e : t.curve.points) EXPECT_LT(e.residual, 1e-8);
+  // The rudder step settles on the continued branch (40 L/U = 834 s ≈ 7 T1).
+  ASSERT_TRUE(d.simulation.run) << d.simulation.skipped;
+  ASSERT_TRUE(d.simulation.result.ok()) << d.simulation.result.brief_report();
+  const Sample& last = d.simulation.result.samples.back();
+  const double r_branch = r_on_branch(t.curve, last.delta);
+  ASSERT_TRUE(std::isfinite(r_branch));
+  EXPECT_GT(last.nu(2), 0.0);  // δ > 0 to starboard
+  EXPECT_NEAR(last.nu(2), r_branch, 2e-3 * std::abs(r_branch));
+}
+
+// KVLCC2 (MMG): every section runs around the model's design speed (1.179 m/s), never at the
+// matrix ship's speeds (the propeller range would not reach them).
+TEST(ReportData, MmgKvlcc2ReportRunsAroundTheDesignSpeed) {
+  const report::ReportData d = report::compute_report_data(shipped("kvlcc2_l7.toml"));
+  EXPECT_EQ(d.info.form, "mmg");
+  EXPECT_EQ(d.critical.u_ref, 1.179);
+  ASSERT_EQ(d.eigenvalues.size(), 4u);
+  EXPECT_EQ(d.eigenvalues[2].u0, 1.179);
+  EXPECT_NEAR(d.eigen_sweep.u_max, 1.6 * 1.179, 1e-12);
+  for (const double m : d.eigen_sweep.sweep.max_real) EXPECT_TRUE(std::isfinite(m));
+  ASSERT_TRUE(d.nomoto.has_value());
+  EXPECT_EQ(d.nomoto->result.status, "ok");
+  ASSERT_EQ(d.turns.speeds.size(), 1u);
+  EXPECT_EQ(d.turns.speeds.front().curve.input, "delta");
+  EXPECT_GT(d.turns.speeds.front().curve.points.size(), 20u);
+  ASSERT_TRUE(d.simulation.run) << d.simulation.skipped;
+  EXPECT_TRUE(d.simulation.result.ok()) << d.simulation.result.brief_report();
 }

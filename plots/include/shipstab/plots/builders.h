@@ -33,6 +33,9 @@ Figure stability_map_figure(const StabilityMap& map);
 /// r(F_r) at several speeds below and above u_crit; sway–yaw-stable parts solid, unstable
 /// dashed, folds marked (the hysteresis loop above u_crit).
 Figure turn_branches_figure(const std::vector<TurnBranch>& branches, double u_crit);
+/// r(δ) of branches continued in the rudder angle (the spiral curve), δ in degrees on the axis;
+/// turn_branches_figure draws this for branches whose input is "delta".
+Figure spiral_branch_figure(const std::vector<TurnBranch>& branches);
 /// Steady-turn pivot point x_p = −v/r against r at several speeds with eq. (27) dashed.
 Figure pivot_figure(const std::vector<PivotCurve>& curves);
 

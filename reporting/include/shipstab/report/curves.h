@@ -35,7 +35,12 @@ struct StabilityMap {
 /// A steady-turn branch at fixed surge speed u: equilibria ordered by yaw rate r, with the
 /// folds (turning points of F_r(r), where the sway–yaw stability changes).
 struct TurnBranch {
-  double u{0.0};                                ///< [m/s]
+  double u{0.0};  ///< [m/s]
+  /// The continued input (F_r for the matrix vessel, delta for a rudder), its index in
+  /// Equilibrium::input and unit: the curve is r(input).
+  std::string input{"F_r"};
+  int input_index{2};
+  std::string input_unit{"N m"};
   std::vector<analysis::Equilibrium> points{};  ///< ordered by r
   std::vector<analysis::Equilibrium> folds{};   ///< dF_r/dr = 0
   double linear_pivot{0.0};                     ///< eq. (27): m11 u / d22 [m]

@@ -7,11 +7,13 @@
 #include <array>
 #include <complex>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "shipstab/analysis/branch.h"
+#include "shipstab/analysis/nomoto.h"
 #include "shipstab/analysis/stability.h"
 #include "shipstab/analysis/tune.h"
 #include "shipstab/report/curves.h"
@@ -60,8 +62,9 @@ struct NoteCheck {
 struct CriticalSpeedSection {
   analysis::CriticalSpeedResult numeric{};
   std::optional<double> closed_form{};  ///< eq. (24)
-  /// The speed the eigenvalue table and the turn speeds are placed around: the numerical u_crit,
-  /// else eq. (24), else eq. (24) of the note's own ship (with a warning) [m/s].
+  /// The speed the eigenvalue table and the turn speeds are placed around: the model's design
+  /// speed where it has one; else the numerical u_crit, else eq. (24), else eq. (24) of the
+  /// note's own ship (with a warning) [m/s].
   double u_ref{0.0};
 };
 
@@ -114,8 +117,9 @@ struct TurnSection {
 };
 
 struct SimulationSection {
-  Scenario scenario{};  ///< with its flags applied (lib/scenario.h)
-  bool run{false};      ///< false: start_at_critical_speed without a critical speed
+  Scenario scenario{};    ///< with its flags applied (lib/scenario.h)
+  bool run{false};        ///< false: not run, `skipped` says why
+  std::string skipped{};  ///< why it was not run (e.g. start_at_critical_speed without one)
   SimulationResult result{};
   double clip_x_p{0.0};  ///< pivot-point clipping of the time-series figure, 3 L [m]
 };
@@ -128,25 +132,61 @@ struct TuningSection {
   EigenSweep tuned_sweep{};  ///< over the same speeds as EigenSweepSection::sweep
 };
 
+/// One row of the model's parameter table (Model::parameters()).
+struct ModelParameter {
+  std::string key{}, unit{};
+  double value{0.0};
+};
+
+/// What the report says of the model, for every form.
+struct ModelSection {
+  std::string name{}, form{}, source{};
+  double length{0.0};                    ///< L [m]
+  std::optional<double> design_speed{};  ///< Model::design_speed() [m/s]
+  double scale{1.0};                     ///< Model::scale()
+  std::vector<std::string> inputs{};     ///< input names, in order
+  std::vector<ModelParameter> parameters{};
+};
+
+/// Linear Nomoto indices at u_ref (models with a rudder; analysis::nomoto).
+struct NomotoSection {
+  double u{0.0};  ///< [m/s]
+  analysis::NomotoResult result{};
+};
+
 struct ReportData {
-  VesselSpec spec{};
-  Vessel vessel{};
+  /// The analysed model (any form).
+  std::shared_ptr<const Model> model{};
+  ModelSection info{};
+  /// The matrix vessel's spec and Vessel (forms "idealized" and "general"); nullopt for the
+  /// other forms, whose report has no note checks, stability map, note example or tuning.
+  std::optional<VesselSpec> spec{};
+  std::optional<Vessel> vessel{};
   CriticalSpeedSection critical{};
-  std::vector<EigenvalueRow> eigenvalues{};  ///< at 2, 4, u_ref, 6 m/s
+  /// At 2, 4, u_ref, 6 m/s (matrix vessels) or 0.5, 0.8, 1, 1.2 u_ref (other forms).
+  std::vector<EigenvalueRow> eigenvalues{};
   std::vector<NoteCheck> note_checks{};
   EigenSweepSection eigen_sweep{};
   std::optional<StabilityMapSection> stability_map{};
+  std::optional<NomotoSection> nomoto{};
+  /// Matrix vessels: branches in F_r at four speeds; models with a rudder: the branch in δ (the
+  /// spiral curve) at u_ref.
   TurnSection turns{};
+  /// The note's example (matrix vessels) or a rudder step from straight motion at u_ref.
   SimulationSection simulation{};
-  TuningSection tuning{};
+  std::optional<TuningSection> tuning{};  ///< matrix vessels only (tunes a22)
   /// Sections that could not be computed, and why (also sent to progress as "warning: ...").
   std::vector<std::string> warnings{};
   double seconds{0.0};  ///< wall time of the analyses
 };
 
-/// Runs every analysis of the report. Throws InvalidInput if the spec is not a valid vessel or
-/// the options are invalid (invalid_options). Analyses that fail are recorded (status, message,
-/// a warning), never replaced by plausible numbers.
+/// Runs every analysis of the report on any model. Throws InvalidInput if the options are
+/// invalid (invalid_options) or a scenario is given for a model that is not a matrix vessel.
+/// Analyses that fail are recorded (status, message, a warning), never replaced by plausible
+/// numbers.
+ReportData compute_report_data(std::shared_ptr<const Model> model,
+                               const ReportDataOptions& options = {});
+/// The same for a matrix vessel spec; throws InvalidInput if it is not a valid vessel.
 ReportData compute_report_data(const VesselSpec& spec, const ReportDataOptions& options = {});
 
 }  // namespace shipstab::report
