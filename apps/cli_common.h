@@ -150,5 +150,6 @@ void register_report(CLI::App& app);
 void register_nomoto(CLI::App& app);
 void register_vessels(CLI::App& app);
 void register_trim(CLI::App& app);
+void register_uncertainty(CLI::App& app);
 
 }  // namespace shipstab::cli

@@ -47,6 +47,7 @@ int main(int argc, char** argv) {
   cli::register_nomoto(app);
   cli::register_vessels(app);
   cli::register_trim(app);
+  cli::register_uncertainty(app);
   try {
     // An unknown verb is named (CLI11 alone would only say that a subcommand is required).
     if (argc > 1 && argv[1][0] != '-') {
