@@ -109,8 +109,8 @@ Json stats_json(const an::StreamingStats& s) {
   j["mean"] = jnum(s.mean());
   j["mean_of_finite"] = jnum(s.finite_mean());
   j["sd_of_finite"] = jnum(s.finite_sd());
-  j["min"] = jnum(s.count() ? s.min() : std::nan(""));
-  j["max"] = jnum(s.count() ? s.max() : std::nan(""));
+  j["min_of_finite"] = jnum(s.finite_count() ? s.min() : std::nan(""));
+  j["max_of_finite"] = jnum(s.finite_count() ? s.max() : std::nan(""));
   Json q;
   for (double level : an::kQuantileLevels)
     q[fmt::format("p{:02d}", static_cast<int>(std::lround(level * 100)))] = jnum(s.quantile(level));
@@ -181,10 +181,10 @@ std::string summary_text(const an::UncertaintyRun& run, const an::UncertaintyOpt
   if (s.first_invalid_index >= 0)
     out += fmt::format("  first invalid sample {}: {}\n", s.first_invalid_index, s.first_invalid);
   auto stats = [&](std::string_view name, const an::StreamingStats& st, std::string_view unit) {
-    out += fmt::format("{} [{}]: mean {} (of finite: {}, sd {}), min {}, max {}\n", name, unit,
+    out += fmt::format("{} [{}]: mean {} (of finite: {}, sd {}, min {}, max {})\n", name, unit,
                        tnum(st.mean()), tnum(st.finite_mean()), tnum(st.finite_sd()),
-                       tnum(st.count() ? st.min() : std::nan("")),
-                       tnum(st.count() ? st.max() : std::nan("")));
+                       tnum(st.finite_count() ? st.min() : std::nan("")),
+                       tnum(st.finite_count() ? st.max() : std::nan("")));
     out += "  quantiles:";
     for (double level : an::kQuantileLevels)
       out += fmt::format(" {}%={}", std::lround(level * 100), tnum(st.quantile(level)));

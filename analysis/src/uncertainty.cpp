@@ -301,17 +301,26 @@ void run_chunks_in_order(long n_chunks, unsigned threads,
       cv.notify_all();
     }
   };
-  if (threads <= 1 || n_chunks <= 1) {
-    worker();
-  } else {
-    std::vector<std::thread> pool;
-    for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);
-    for (auto& t : pool) t.join();
-  }
+  run_workers(n_chunks <= 1 ? 1u : threads, worker);
   if (error) std::rethrow_exception(error);
 }
 
 }  // namespace
+
+unsigned resolve_threads(unsigned threads) {
+  const unsigned t = threads ? threads : std::thread::hardware_concurrency();
+  return std::max(1u, std::min(t, 256u));
+}
+
+void run_workers(unsigned threads, const std::function<void()>& worker) {
+  if (threads <= 1) {
+    worker();
+    return;
+  }
+  std::vector<std::thread> pool;
+  for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+}
 
 UncertaintyRun run_uncertainty(const Model& base, const UncertaintyOptions& o,
                                const SampleSink& sink, const SampleFormatter& formatter) {
@@ -331,8 +340,7 @@ UncertaintyRun run_uncertainty(const Model& base, const UncertaintyOptions& o,
   };
   run.first_index = bound(o.shard_index);
   run.end_index = bound(o.shard_index + 1);
-  unsigned threads = o.threads ? o.threads : std::thread::hardware_concurrency();
-  run.threads = threads = std::max(1u, std::min(threads, 256u));
+  const unsigned threads = run.threads = resolve_threads(o.threads);
   const std::size_t k = run.keys.size();
   const long n = run.end_index - run.first_index;
   const long n_chunks = (n + o.chunk_samples - 1) / o.chunk_samples;

@@ -9,7 +9,6 @@
 #include <exception>
 #include <limits>
 #include <mutex>
-#include <thread>
 
 #include "shipstab/analysis/sobol.h"
 #include "shipstab/analysis/uncertainty.h"
@@ -113,15 +112,7 @@ std::vector<std::vector<double>> evaluate_points(int k, int n_out, const SobolOp
       }
     }
   };
-  unsigned threads = o.threads ? o.threads : std::thread::hardware_concurrency();
-  threads = std::max(1u, std::min(threads, 256u));
-  if (threads == 1) {
-    worker();
-  } else {
-    std::vector<std::thread> pool;
-    for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);
-    for (auto& t : pool) t.join();
-  }
+  run_workers(resolve_threads(o.threads), worker);
   if (error) std::rethrow_exception(error);
   return y;
 }

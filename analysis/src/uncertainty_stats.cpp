@@ -321,8 +321,8 @@ Proportion wilson_interval(long successes, long trials, double confidence) {
   const double centre = (ph + z * z / (2.0 * n)) / denom;
   const double half = z * std::sqrt(ph * (1.0 - ph) / n + z * z / (4.0 * n * n)) / denom;
   p.estimate = ph;
-  p.lo = std::max(0.0, centre - half);
-  p.hi = std::min(1.0, centre + half);
+  p.lo = successes == 0 ? 0.0 : std::max(0.0, centre - half);
+  p.hi = successes == trials ? 1.0 : std::min(1.0, centre + half);
   return p;
 }
 

@@ -45,6 +45,14 @@ std::uint64_t splitmix64(std::uint64_t x);
 /// A uniform number in the open interval (0, 1) (53 bits) for (seed, sample, dimension).
 double uniform01(std::uint64_t seed, std::uint64_t sample, std::uint64_t dimension);
 
+// ---- Threads
+// -------------------------------------------------------------------------------------
+
+/// The worker count of a `threads` option: 0 = hardware concurrency, clamped to [1, 256].
+unsigned resolve_threads(unsigned threads);
+/// Runs `worker` on `threads` threads (on the caller's thread when threads <= 1) and joins them.
+void run_workers(unsigned threads, const std::function<void()>& worker);
+
 // ---- Distributions
 // -------------------------------------------------------------------------------
 
@@ -104,6 +112,7 @@ class StreamingStats {
   double finite_sd() const;
   /// The mean of all values: NaN if there are none, ±∞ if any value is infinite (no mean).
   double mean() const;
+  /// Smallest and largest finite value (+∞ and −∞ while there is none).
   double min() const { return min_; }
   double max() const { return max_; }
   /// The q-quantile (type 1: the value at rank ⌈q n⌉ of the sorted values, ±∞ included), q in
