@@ -14,6 +14,9 @@ option(SHIPSTAB_BUILD_BENCH "Build the benchmarks" ${SHIPSTAB_TOP_LEVEL})
 option(SHIPSTAB_WERROR "Treat warnings as errors in project code" ${SHIPSTAB_TOP_LEVEL})
 option(SHIPSTAB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SHIPSTAB_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+# The pybind11 module `import shipstab` (python/); off under the sanitizers (a dlopen'ed module
+# and the ASan runtime do not mix).
+option(SHIPSTAB_BUILD_PYTHON "Build the Python module (pybind11)" ${SHIPSTAB_TOP_LEVEL})
 
 # ccache where it is installed (.ci/install-deps installs it): rebuilds of unchanged files are
 # cache hits, across build folders too (CCACHE_BASEDIR, see the README's Development section).
@@ -59,6 +62,9 @@ if(SHIPSTAB_BUILD_BENCH)
 endif()
 if(SHIPSTAB_FUZZ)
   add_subdirectory(tests/fuzz)
+endif()
+if(SHIPSTAB_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 
 include(ShipstabInstall)

@@ -1,0 +1,113 @@
+"""Result records of shipstab: read-only attribute bags with a readable repr.
+
+The extension fills them (numpy arrays, floats, strings); every class below lists its fields in
+its docstring. SI units and radians throughout.
+"""
+
+import numpy as _np
+
+
+def _short(value):
+    if isinstance(value, _np.ndarray):
+        if value.size <= 6:
+            return _np.array2string(value, precision=10, separator=", ")
+        return f"<{value.dtype} array {value.shape}>"
+    if isinstance(value, (list, tuple)) and len(value) > 6:
+        return f"<{type(value).__name__} of {len(value)}>"
+    if isinstance(value, dict) and len(value) > 6:
+        return f"<dict of {len(value)}>"
+    return repr(value)
+
+
+class Record:
+    """Base of every result: attributes by keyword, immutable, repr listing the fields."""
+
+    def __init__(self, **fields):
+        object.__setattr__(self, "_fields", tuple(fields))
+        for key, value in fields.items():
+            object.__setattr__(self, key, value)
+
+    def __setattr__(self, key, value):
+        raise AttributeError(f"{type(self).__name__} is read-only")
+
+    def fields(self):
+        """The field names, in order."""
+        return self._fields
+
+    def __repr__(self):
+        body = ", ".join(f"{k}={_short(getattr(self, k))}" for k in self._fields)
+        return f"{type(self).__name__}({body})"
+
+
+class Parameter(Record):
+    """key, unit, value, lower, upper (domain), description, aliases."""
+
+
+class Input(Record):
+    """name, unit, lower, upper, description."""
+
+
+class Trajectory(Record):
+    """t [s], x, y [m], psi [rad], u, v [m/s], r [rad/s], F_u, F_v [N], F_r [N m] (numpy), and
+    delta_cmd, delta [rad] / n_cmd, n [1/s] for a model with a rudder / propeller; status,
+    steps, rejected_steps, final_time [s]."""
+
+
+class Linearization(Record):
+    """A, B, f0, eigenvalues, A_full, nu, input, input_names, kink (A_other_side,
+    B_other_side at a kink), trim."""
+
+
+class SweepResult(Record):
+    """u0 (n,), parameter_keys, parameter_values, eigenvalues (n_p1, n_p2, n, k) complex,
+    max_real and stability (int8: -1 stable, 0 undetermined, 1 unstable) (n_p1, n_p2, n),
+    subsystem, threads, seconds."""
+
+
+class CriticalSpeedResult(Record):
+    """u_crit [m/s] or None, closed_form [m/s] or None, kind, status, iterations, evaluations,
+    residual [1/s], message."""
+
+
+class Equilibrium(Record):
+    """nu, force, input, eigenvalues, max_real, stability, max_real_sway_yaw,
+    stability_sway_yaw, pivot_point [m] or None, residual, kink."""
+
+
+class SteadyTurnResult(Record):
+    """equilibrium, status, iterations, evaluations, residual."""
+
+
+class TrimResult(Record):
+    """nu, input, unknowns, status, iterations, residual."""
+
+
+class Fold(Record):
+    """s, value, nu, located, before, after."""
+
+
+class BranchResult(Record):
+    """input, s, u, v, r, value, F_u, F_r, max_real, stability, folds, loop_width, status,
+    steps, max_residual."""
+
+
+class PivotResult(Record):
+    """r [rad/s], v [m/s], x_p, x_pr, x_p_linear [m] (numpy)."""
+
+
+class NomotoResult(Record):
+    """u, K [1/s], T1, T2, T3, T [s], stability_criterion [N^2 s^2],
+    stability_criterion_prime, stable, complex_poles, kink, nu, input, status."""
+
+
+class TunedParameter(Record):
+    """key, initial, value, lower, upper, at_bound."""
+
+
+class TuneTarget(Record):
+    """name, target, achieved, residual, met, note."""
+
+
+class TuneResult(Record):
+    """status, values {key: value}, parameters, targets, vessel, evaluations, objective,
+    algorithm, nlopt_result."""

@@ -1,0 +1,58 @@
+// Shared pieces of the Python module: the Vessel handle, result records with a readable repr,
+// and Eigen ↔ numpy conversions. Each bind_*.cpp adds its functions to the module.
+#pragma once
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <complex>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "shipstab/analysis/stability.h"
+#include "shipstab/kinematics.h"
+#include "shipstab/model/model.h"
+
+namespace shipstab::python {
+
+namespace py = pybind11;
+
+/// A constant model (any form); Python's `shipstab.Vessel`. Copies share the model.
+struct PyVessel {
+  std::shared_ptr<const Model> model;
+  const Model& get() const { return *model; }
+};
+
+/// A result object: attributes set from C++ (numpy arrays, floats, strings), repr listing them.
+/// One Python class per kind (CriticalSpeedResult, SweepResult, …), all of this C++ type
+/// distinguished by `kind`; see records.cpp.
+py::object make_record(std::string_view kind, const py::dict& fields);
+
+py::array_t<double> to_numpy(const Eigen::MatrixXd& m);
+py::array_t<double> vec_to_numpy(const Vec3& v);
+py::array_t<std::complex<double>> to_numpy(const std::vector<std::complex<double>>& v);
+/// Every input of a model as {name: value}.
+py::dict inputs_dict(const Model& model, const InputVec& input);
+/// Three finite numbers from a sequence; throws InvalidInput naming `what`.
+Vec3 to_vec3(const py::handle& value, std::string_view what);
+/// A finite float; throws InvalidInput naming `what`.
+double to_double(const py::handle& value, std::string_view what);
+/// None → no current; (speed [m/s] ≥ 0, direction [rad] in [−π, π]).
+Current to_current(const py::handle& value);
+/// Sets the named inputs ({name: value}, radians, SI) in `input`, bounded by the input's range;
+/// returns their indices. Throws InvalidInput naming `what` and the input.
+std::vector<int> apply_inputs(const Model& model, const py::handle& inputs, std::string_view what,
+                              InputVec& input);
+
+/// "sway-yaw", "velocity", "full"; throws InvalidInput otherwise.
+analysis::Subsystem parse_subsystem(const std::string& name);
+
+void bind_vessel(py::module_& m);
+void bind_simulate(py::module_& m);
+void bind_stability(py::module_& m);
+void bind_equilibria(py::module_& m);
+void bind_tune(py::module_& m);
+
+}  // namespace shipstab::python
