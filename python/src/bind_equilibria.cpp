@@ -174,7 +174,15 @@ py::object pivot_py(const PyVessel& vessel, double u, double r_max, int n) {
   return make_record("PivotResult", f);
 }
 
-py::object nomoto_py(const PyVessel& vessel, double u) {
+py::object nomoto_py(const PyVessel& vessel, const py::object& u_arg) {
+  const Model& model = vessel.get();
+  double u = 0.0;
+  if (!u_arg.is_none())
+    u = to_double(u_arg, "u");
+  else if (model.parameters().find("design_speed"))
+    u = model.get("design_speed");
+  else
+    throw InvalidInput("nomoto: u is required for a model without a design_speed");
   analysis::NomotoResult r;
   {
     py::gil_scoped_release release;
@@ -226,9 +234,9 @@ loop_width (the hysteresis width in the input's unit, or None). Failure: SolverE
         R"(Pivot point x_p = -v/r [m] (eq. 26) of steady turns at surge speed u [m/s] for
 r = r_max k/n, k = 1..n [rad/s], with x_pr and the low-yaw-rate limit x_p_linear (eq. 27).
 Returns a PivotResult of numpy arrays r, v, x_p, x_pr, x_p_linear. Failure: SolverError.)");
-  m.def("nomoto", &nomoto_py, py::arg("vessel"), py::kw_only(), py::arg("u"),
+  m.def("nomoto", &nomoto_py, py::arg("vessel"), py::kw_only(), py::arg("u") = py::none(),
         R"(Nomoto's second-order yaw model r/delta = K (1 + T3 s)/((1 + T1 s)(1 + T2 s)) at the
-straight-motion trim at u [m/s] of a model with a rudder: K [1/s], T1, T2, T3, T [s] and the
+straight-motion trim at u [m/s] (default: the model's design_speed) of a model with a rudder: K [1/s], T1, T2, T3, T [s] and the
 stability criterion C [N² s²] (C' nondimensional). A model without `delta`: ValueError.)");
 }
 

@@ -153,7 +153,8 @@ py::object sweep_py(const PyVessel& vessel, double u_min, double u_max, long n,
   }
   if (summary.failed_points > 0) throw NumericalFailure("sweep: " + summary.message);
   py::array_t<double> u0(n);
-  for (long i = 0; i < n; ++i) u0.mutable_at(i) = analysis::grid_value(u_min, u_max, n, i);
+  double* u0_data = u0.mutable_data();
+  for (long i = 0; i < n; ++i) u0_data[i] = analysis::grid_value(u_min, u_max, n, i);
   py::list values;
   for (const auto& axis : o.parameters) {
     py::array_t<double> v(axis.n);

@@ -41,7 +41,7 @@ def test_bad_vessel_file_message_equals_cli(cli, source_dir):
     bad = str(source_dir / "tests" / "data" / "bad" / "damping_nan.toml")
     with pytest.raises(ValueError) as e:
         shipstab.load_vessel(bad)
-    assert cli_error(cli, "critical-speed", "--vessel", bad) == "error: " + one_line(e)
+    assert cli_error(cli, "critical-speed", "--vessel", bad) == "shipstab: error: " + one_line(e)
 
 
 def test_missing_vessel_file():

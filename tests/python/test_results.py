@@ -205,10 +205,13 @@ def test_nomoto_of_the_mariner_equals_cli(cli, source_dir):
     done = run_cli(cli, "nomoto", "--vessel", vessel_file, "--json")
     assert done.returncode == 0, done.stderr
     j = json.loads(done.stdout)
-    u = j["u"] if "u" in j else 7.7175
-    r = shipstab.nomoto(shipstab.load_vessel(vessel_file), u=u)
-    flat = json.dumps(j)
-    assert repr(r.K) in flat or str(r.K) in flat
+    r = shipstab.nomoto(shipstab.load_vessel(vessel_file))
+    assert r.u == j["u"]
+    for key in ("K", "T1", "T2", "T3", "T", "stability_criterion", "stability_criterion_prime"):
+        assert getattr(r, key) == j[key], key
+    assert r.stable == j["stable"]
+    # Nomoto's relation T = T1 + T2 - T3.
+    assert r.T == pytest.approx(r.T1 + r.T2 - r.T3, rel=1e-12)
 
 
 def test_with_returns_a_new_vessel(ship):
