@@ -40,20 +40,25 @@ def test_no_reference_leak(ship):
 
 
 def test_no_memory_growth(ship):
-    for _ in range(20):
-        calls(ship)
-    gc.collect()
     tracemalloc.start()
     try:
-        first, _ = tracemalloc.get_traced_memory()
+        # Warm-up under tracing: one-time caches and the interpreter's free lists (bounded; they
+        # fill over the first few hundred rounds) are counted here.
         for _ in range(300):
             calls(ship)
         gc.collect()
-        after, _ = tracemalloc.get_traced_memory()
+        growth = []
+        for _ in range(3):
+            first, _ = tracemalloc.get_traced_memory()
+            for _ in range(300):
+                calls(ship)
+            gc.collect()
+            growth.append(tracemalloc.get_traced_memory()[0] - first)
     finally:
         tracemalloc.stop()
-    # 300 rounds allocate ~100 MB of arrays in total; what stays must be noise.
-    assert after - first < 64 * 1024, f"{after - first} bytes retained"
+    # Each interval allocates ~100 MB of arrays. A leak grows in every interval (one 56-byte
+    # object per round: 16.8 kB); a free list that fills up now and then grows in one.
+    assert min(growth) < 12 * 1024, f"bytes retained per 300 rounds: {growth}"
 
 
 @pytest.mark.parametrize("n", [1, 1000])
