@@ -10,7 +10,7 @@ import numpy as _np
 def _short(value):
     if isinstance(value, _np.ndarray):
         if value.size <= 6:
-            return _np.array2string(value, precision=10, separator=", ")
+            return _np.array2string(value, precision=10, separator=", ", max_line_width=10**6)
         return f"<{value.dtype} array {value.shape}>"
     if isinstance(value, (list, tuple)) and len(value) > 6:
         return f"<{type(value).__name__} of {len(value)}>"
