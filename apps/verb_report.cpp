@@ -27,6 +27,7 @@ struct ReportArgs {
   std::string out_dir{"report"};
   bool no_plots{false};
   std::string scenario{};
+  std::string uncertainty{};
   double tune_target{3.0};
   double gnuplot_timeout{plots::ReportOptions{}.gnuplot_timeout};
 };
@@ -73,6 +74,7 @@ report::ReportDataOptions checked_options(const ReportArgs& a) {
   if (!(std::isfinite(a.gnuplot_timeout) && a.gnuplot_timeout > 0.0))
     throw UsageError(
         fmt::format("--gnuplot-timeout must be > 0 s, got {}", num(a.gnuplot_timeout)));
+  if (!a.uncertainty.empty()) o.uncertainty = report::load_uncertainty_study(a.uncertainty);
   if (!a.scenario.empty()) {
     o.scenario = load_scenario(a.scenario);
     if (const auto why = report::invalid_options(o))
@@ -86,6 +88,7 @@ std::string command_line(const ReportArgs& a) {
   if (!a.vessel.file.empty()) cmd += " --vessel " + quote_arg(a.vessel.file);
   for (const auto& s : a.vessel.overrides) cmd += " --set " + quote_arg(s);
   if (!a.scenario.empty()) cmd += " --scenario " + quote_arg(a.scenario);
+  if (!a.uncertainty.empty()) cmd += " --uncertainty " + quote_arg(a.uncertainty);
   cmd += " --out-dir " + quote_arg(a.out_dir);
   if (a.tune_target != 3.0) cmd += " --tune-target " + num(a.tune_target);
   if (a.gnuplot_timeout != plots::ReportOptions{}.gnuplot_timeout)
@@ -143,6 +146,10 @@ void register_report(CLI::App& app) {
   verb->add_option("--scenario", args->scenario,
                    "Scenario file (TOML) of the example simulation [default: the note's example "
                    "built in, = data/scenarios/note_example.toml]; the report's vessel is used");
+  verb->add_option("--uncertainty", args->uncertainty,
+                   "Study file (TOML) of an uncertainty section: [[vary]] key + distribution, "
+                   "samples, seed, at_speed [m/s], sobol_samples (format: README, 'Uncertainty "
+                   "in the report')");
   const auto [lo, hi] = report::tune_target_range();
   verb->add_option("--tune-target", args->tune_target,
                    fmt::format("Critical speed [m/s] the tuning example aims for by tuning a22, "

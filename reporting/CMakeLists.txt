@@ -7,7 +7,11 @@ set_target_properties(shipstab_report PROPERTIES EXPORT_NAME report)
 target_include_directories(shipstab_report PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(shipstab_report PUBLIC shipstab_analysis PRIVATE fmt::fmt)
+target_link_libraries(shipstab_report PUBLIC shipstab_analysis PRIVATE fmt::fmt
+                                                                tomlplusplus::tomlplusplus)
+# The study file of `report --uncertainty` is read with the vessel loaders' TOML helpers
+# (lib/src/toml_util.h, compiled into shipstab::model).
+target_include_directories(shipstab_report PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
 shipstab_project_options(shipstab_report)
 # The note's example scenario, one source of truth: the shipped file, without its vessel key
 # (relative to the file's folder; the report uses its own vessel).

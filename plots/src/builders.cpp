@@ -1,5 +1,7 @@
 #include "shipstab/plots/builders.h"
 
+#include "builder_util.h"
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -11,17 +13,8 @@ namespace shipstab::plots {
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-Series line(std::string title, Style style = Style::kSolid, int color = 0) {
-  Series s;
-  s.title = std::move(title);
-  s.style = style;
-  s.color = color;
-  return s;
-}
-
-std::string g(double v) {
-  return fmt::format("{:.4g}", v);
-}
+using detail::g;
+using detail::line;
 
 // A panel "max Re λ against u0" with one curve per (title, sweep, style, colour).
 struct MaxRealCurve {

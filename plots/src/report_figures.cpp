@@ -34,6 +34,13 @@ std::vector<Figure> report_figures(const report::ReportData& d) {
     figures.push_back(tune_threshold_figure(d.eigen_sweep.sweep, tune.tuned_sweep,
                                             tune.target_u_crit, tune.tuned_u_crit));
   }
+  if (d.uncertainty) {
+    const report::UncertaintySection& u = *d.uncertainty;
+    if (!u.histogram.counts.empty())
+      figures.push_back(u_crit_histogram_figure(u.histogram, u.run.summary.samples));
+    figures.push_back(p_unstable_figure(u.speeds, u.p_unstable));
+    if (u.sobol) figures.push_back(sobol_figure(*u.sobol));
+  }
   return figures;
 }
 

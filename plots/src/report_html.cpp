@@ -238,6 +238,63 @@ PageSection tuning_section(const report::TuningSection& s) {
               fmt::format("{:.3e}", tr.objective), cell(s.tuned_u_crit), cell(closed_form), rows)};
 }
 
+std::string proportion_text(const an::Proportion& p) {
+  return fmt::format("{} [{}, {}]", cell(p.estimate), cell(p.lo), cell(p.hi));
+}
+
+PageSection uncertainty_section(const report::UncertaintySection& u) {
+  const an::UncertaintySummary& s = u.run.summary;
+  std::string varied;
+  for (std::size_t i = 0; i < u.options.varied.size(); ++i)
+    varied +=
+        fmt::format("<tr><td>{}</td><td><code>{}</code></td><td><code>{}</code></td></tr>", i + 1,
+                    esc(u.run.keys.size() > i ? u.run.keys[i] : u.options.varied[i].key),
+                    esc(u.options.varied[i].distribution.to_string()));
+  std::string quantiles;
+  for (const double q : an::kQuantileLevels)
+    quantiles +=
+        fmt::format("<tr><td>{} %</td><td>{}</td></tr>", cell(100 * q), cell(s.u_crit.quantile(q)));
+  std::string outcomes;
+  for (const auto& [o, n] : s.outcomes)
+    outcomes += fmt::format(
+        "<tr><td>{}</td><td>{}</td><td>{}</td></tr>", esc(an::to_string(o)), n,
+        cell(s.samples ? static_cast<double>(n) / static_cast<double>(s.samples) : kNaN));
+  std::string at_speed;
+  if (u.p_unstable_at_speed)
+    at_speed = fmt::format(
+        "<p>P(unstable) at {} m/s (max Re λ &gt; 0): <b>{}</b> (95 % Wilson "
+        "interval).</p>",
+        cell(*u.options.at_speed), proportion_text(*u.p_unstable_at_speed));
+  std::string sobol;
+  if (u.sobol) {
+    for (std::size_t q = 0; q < u.sobol->result.outputs.size(); ++q) {
+      const auto& out = u.sobol->result.outputs[q];
+      for (std::size_t i = 0; i < out.first.size(); ++i)
+        sobol += fmt::format(
+            "<tr><td>{}</td><td><code>{}</code></td><td>{} [{}, {}]</td><td>{} [{}, {}]</td>"
+            "<td>{}</td></tr>",
+            esc(u.sobol->output_names[q]), esc(u.sobol->keys[i]), cell(out.first[i].estimate),
+            cell(out.first[i].lo), cell(out.first[i].hi), cell(out.total[i].estimate),
+            cell(out.total[i].lo), cell(out.total[i].hi), out.rows_used);
+    }
+    sobol = fmt::format(
+        "<h3>Sobol indices (N = {}, {} model runs)</h3><table><tr><th>output</th><th>key</th>"
+        "<th>first order [95 %]</th><th>total [95 %]</th><th>rows used</th></tr>{}</table>",
+        u.sobol->result.n_base, u.sobol->result.evaluations, sobol);
+  }
+  return {"uncertainty", "Uncertainty and sensitivity",
+          fmt::format(
+              "<p>Study file <code>{}</code>: {} samples (seed {}), {}; {}. Mean u_crit {} m/s "
+              "(finite mean only where no sample is stable at every speed).</p><div "
+              "class=\"cols\"><div><h3>Varied keys</h3><table><tr><th>#</th><th>key</th><th>"
+              "distribution</th></tr>{}</table><h3>Outcomes</h3><table><tr><th>outcome</th><th>"
+              "samples</th><th>fraction</th></tr>{}</table></div><div><h3>Quantiles of u_crit "
+              "[m/s]</h3><table><tr><th>level</th><th>u_crit</th></tr>{}</table></div></div>{}{}",
+              esc(u.origin), s.samples, u.options.seed, esc(u.run.brief_report()),
+              fmt::format("{} invalid draws", s.count(an::SampleOutcome::kInvalid)),
+              cell(s.u_crit.mean()), varied, outcomes, quantiles, at_speed, sobol)};
+}
+
 // Every section of the page in order (the figures last).
 std::vector<PageSection> page_sections(const report::ReportData& d) {
   std::vector<PageSection> out;
@@ -249,6 +306,7 @@ std::vector<PageSection> page_sections(const report::ReportData& d) {
   out.push_back(pivot_section(d.turns));
   out.push_back(simulation_section(d.simulation));
   if (d.tuning) out.push_back(tuning_section(*d.tuning));
+  if (d.uncertainty) out.push_back(uncertainty_section(*d.uncertainty));
   return out;
 }
 

@@ -1,5 +1,7 @@
 // report.json: one function per section of the ReportData (the same numbers as the page, at
 // full precision; a non-finite number is written as null, decided here, not left to nlohmann).
+#include <fmt/format.h>
+
 #include <cmath>
 
 #include "report_sections.h"
@@ -223,6 +225,71 @@ json tuning_json(const report::TuningSection& s) {
   return jt;
 }
 
+json proportion_json(const an::Proportion& p) {
+  return {{"estimate", jnum(p.estimate)},
+          {"lo", jnum(p.lo)},
+          {"hi", jnum(p.hi)},
+          {"successes", p.successes},
+          {"trials", p.trials}};
+}
+
+// ±∞ quantiles (stable or unstable at every speed) as the strings "inf" / "-inf", as the
+// uncertainty verb writes them; NaN as null.
+json signed_num(double v) {
+  if (std::isinf(v)) return v > 0 ? json("inf") : json("-inf");
+  return jnum(v);
+}
+
+json uncertainty_json(const report::UncertaintySection& u) {
+  const an::UncertaintySummary& s = u.run.summary;
+  json j;
+  j["study"] = u.origin;
+  j["samples"] = s.samples;
+  j["seed"] = u.options.seed;
+  j["status"] = std::string(an::to_string(u.run.status));
+  j["varied"] = json::array();
+  for (std::size_t i = 0; i < u.options.varied.size(); ++i)
+    j["varied"].push_back({{"key", u.run.keys.size() > i ? u.run.keys[i] : u.options.varied[i].key},
+                           {"distribution", u.options.varied[i].distribution.to_string()}});
+  j["outcomes"] = json::object();
+  for (const auto& [o, n] : s.outcomes) j["outcomes"][std::string(an::to_string(o))] = n;
+  j["u_crit_mean"] = signed_num(s.u_crit.mean());
+  j["u_crit_quantiles"] = json::object();
+  for (const double q : an::kQuantileLevels)
+    j["u_crit_quantiles"][fmt::format("{}", q)] = signed_num(s.u_crit.quantile(q));
+  j["histogram"] = {{"edges", u.histogram.edges},
+                    {"counts", u.histogram.counts},
+                    {"below", u.histogram.below},
+                    {"above", u.histogram.above}};
+  j["p_unstable"] = json::array();
+  for (std::size_t k = 0; k < u.speeds.size(); ++k)
+    j["p_unstable"].push_back({{"u", u.speeds[k]}, {"p", proportion_json(u.p_unstable[k])}});
+  if (u.p_unstable_at_speed)
+    j["p_unstable_at_speed"] = {{"u", *u.options.at_speed},
+                                {"p", proportion_json(*u.p_unstable_at_speed)}};
+  if (u.sobol) {
+    json js;
+    js["n_base"] = u.sobol->result.n_base;
+    js["evaluations"] = u.sobol->result.evaluations;
+    js["keys"] = u.sobol->keys;
+    for (std::size_t q = 0; q < u.sobol->result.outputs.size(); ++q) {
+      const auto& out = u.sobol->result.outputs[q];
+      json jo;
+      jo["status"] = out.status;
+      jo["rows_used"] = out.rows_used;
+      for (const auto* which : {&out.first, &out.total}) {
+        json arr = json::array();
+        for (const auto& e : *which)
+          arr.push_back({{"estimate", jnum(e.estimate)}, {"lo", jnum(e.lo)}, {"hi", jnum(e.hi)}});
+        jo[which == &out.first ? "first" : "total"] = arr;
+      }
+      js["outputs"][u.sobol->output_names[q]] = jo;
+    }
+    j["sobol"] = js;
+  }
+  return j;
+}
+
 json gnuplot_json(const RenderSummary& render, bool plots_requested) {
   return {{"found", render.gnuplot.has_value()},
           {"path", render.gnuplot ? render.gnuplot->string() : ""},
@@ -267,6 +334,7 @@ json report_json(const ReportPage& page) {
   if (d.nomoto) j["nomoto"] = nomoto_json(*d.nomoto);
   j["simulation"] = simulation_json(d.simulation);
   if (d.tuning) j["tuning"] = tuning_json(*d.tuning);
+  if (d.uncertainty) j["uncertainty"] = uncertainty_json(*d.uncertainty);
   j["gnuplot"] = gnuplot_json(page.render, page.options.plots);
   j["figures"] = figures_json(page.figures, page.render);
   j["warnings"] = page.warnings;

@@ -441,6 +441,27 @@ TuningSection tuning_section(const ReportData& d, double target, const Log& log)
   return s;
 }
 
+UncertaintySection uncertainty_section(const ReportData& d, const UncertaintyStudy& study,
+                                       const Log& log) {
+  UncertaintySection s;
+  s.origin = study.origin;
+  s.options = study.options;
+  s.run = an::run_uncertainty(*d.model, s.options);
+  if (!s.run.usable()) log.warn("uncertainty: " + s.run.brief_report());
+  s.histogram = an::u_crit_histogram(s.run.summary, 40);
+  for (const double u : d.eigen_sweep.sweep.u0) {
+    s.speeds.push_back(u);
+    s.p_unstable.push_back(an::probability_unstable(s.run.summary, u));
+  }
+  if (s.options.at_speed) s.p_unstable_at_speed = an::probability_unstable_at_speed(s.run.summary);
+  if (study.sobol_samples) {
+    an::UncertaintyOptions o = s.options;
+    o.samples = *study.sobol_samples;
+    s.sobol = an::run_uncertainty_sobol(*d.model, o);
+  }
+  return s;
+}
+
 }  // namespace
 
 std::array<double, 2> tune_target_range() {
@@ -518,6 +539,11 @@ ReportData compute_report_data(std::shared_ptr<const Model> model,
   if (d.vessel) {
     log.progress(fmt::format("tuning a22 for u_crit = {} m/s (NLopt)", options.tune_target_u_crit));
     d.tuning = tuning_section(d, options.tune_target_u_crit, log);
+  }
+  if (options.uncertainty) {
+    log.progress(fmt::format("uncertainty: {} samples{}", options.uncertainty->options.samples,
+                             options.uncertainty->sobol_samples ? " and Sobol indices" : ""));
+    d.uncertainty = uncertainty_section(d, *options.uncertainty, log);
   }
   d.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return d;

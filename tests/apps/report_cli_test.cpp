@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -499,4 +500,34 @@ TEST(ReportCliModes, PublishedShipsGetAReport) {
               0u);
     fs::remove_all(dir);
   }
+}
+
+// `report --uncertainty FILE.toml`: the section in report.json and the page, its figures' data;
+// a bad study file fails before any work with one line naming file, line and key.
+TEST(ReportCliModes, UncertaintyStudyAddsASection) {
+  const fs::path dir = fresh("uncertainty");
+  const fs::path study = fresh("uncertainty-study").string() + ".toml";
+  std::ofstream(study) << "samples = 300\nat_speed = 5.0\n[[vary]]\nkey = \"a22\"\n"
+                          "distribution = \"normal:0.3:0.02\"\n";
+  const CliRun r =
+      run_cli("report --no-plots --uncertainty " + study.string() + " --out-dir " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(read_all(dir / "report.json"));
+  ASSERT_TRUE(j.contains("uncertainty"));
+  EXPECT_EQ(j["uncertainty"]["samples"], 300);
+  EXPECT_EQ(j["uncertainty"]["varied"][0]["key"], "added_mass.a22_ratio");
+  EXPECT_TRUE(j["uncertainty"].contains("p_unstable_at_speed"));
+  EXPECT_TRUE(fs::exists(dir / "uncertainty_u_crit.dat"));
+  EXPECT_TRUE(fs::exists(dir / "uncertainty_p_unstable.dat"));
+  EXPECT_NE(read_all(dir / "index.html").find("Uncertainty and sensitivity"), std::string::npos);
+  std::ofstream(study) << "samples = 300\n[[vary]]\nkey = \"a22\"\ndistribution = \"gamma:1\"\n";
+  const CliRun bad = run_cli("report --no-plots --uncertainty " + study.string() + " --out-dir " +
+                             dir.string() + "-bad");
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
+  EXPECT_NE(bad.err.find(study.string() + ":4: key 'vary[1].distribution'"), std::string::npos)
+      << bad.err;
+  EXPECT_FALSE(fs::exists(dir.string() + "-bad"));
+  fs::remove_all(dir);
+  fs::remove(study);
 }

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -168,4 +169,85 @@ TEST(ReportData, MmgKvlcc2ReportRunsAroundTheDesignSpeed) {
   EXPECT_GT(d.turns.speeds.front().curve.points.size(), 20u);
   ASSERT_TRUE(d.simulation.run) << d.simulation.skipped;
   EXPECT_TRUE(d.simulation.result.ok()) << d.simulation.result.brief_report();
+}
+
+// The study file of `report --uncertainty`: every error names the file, line and key.
+TEST(UncertaintyStudy, ParsesAndNamesTheKeyAtFault) {
+  const report::UncertaintyStudy s = report::parse_uncertainty_study(
+      "samples = 500\nseed = 7\nat_speed = 5.0\nsobol_samples = 50\n[[vary]]\n"
+      "key = \"a22\"\ndistribution = \"uniform:0.2:0.4\"\n",
+      "study.toml");
+  EXPECT_EQ(s.options.samples, 500);
+  EXPECT_EQ(s.options.seed, 7u);
+  ASSERT_TRUE(s.options.at_speed.has_value());
+  EXPECT_EQ(*s.options.at_speed, 5.0);
+  ASSERT_TRUE(s.sobol_samples.has_value());
+  EXPECT_EQ(*s.sobol_samples, 50);
+  ASSERT_EQ(s.options.varied.size(), 1u);
+  EXPECT_EQ(s.options.varied[0].key, "a22");
+  auto error = [](const std::string& text) {
+    try {
+      (void)report::parse_uncertainty_study(text, "u.toml");
+    } catch (const InvalidInput& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(error("sampels = 3\n[[vary]]\nkey = \"a22\"\ndistribution = \"normal:0.3:0.01\"\n")
+                .rfind("u.toml:1: key 'sampels': unknown key (did you mean 'samples'?)", 0),
+            0u);
+  EXPECT_EQ(error("[[vary]]\nkey = \"a22\"\ndistribution = \"normal:0.3:-1\"\n")
+                .rfind("u.toml:3: key 'vary[1].distribution': ", 0),
+            0u);
+  EXPECT_EQ(error("samples = 0\n[[vary]]\nkey = \"a22\"\ndistribution = \"normal:0.3:0.1\"\n")
+                .rfind("u.toml:1: key 'samples': must be a whole number", 0),
+            0u);
+  EXPECT_EQ(error("samples = 10\n").rfind("u.toml:1: key 'vary': missing", 0), 0u);
+  EXPECT_EQ(error("[[vary]]\ndistribution = \"normal:0.3:0.1\"\n")
+                .rfind("u.toml:1: key 'vary[1].key': missing", 0),
+            0u);
+}
+
+// The report's uncertainty section: with a22/m ~ uniform(0.2, 0.4) on the note's ship, u_crit
+// decreases with a22, so P(u_crit < u) = P(a22/m > t(u)) = (0.4 − t(u)) / 0.2 with t(u) the
+// eq. (23) threshold a11/m + d22 d33 / (m m11 u²) (d22, d33, m11 do not depend on a22).
+TEST(ReportData, UncertaintySectionMatchesTheClosedFormProbability) {
+  report::ReportDataOptions o;
+  o.uncertainty = report::parse_uncertainty_study(
+      "samples = 4000\nsobol_samples = 2000\n[[vary]]\nkey = \"added_mass.a22_ratio\"\n"
+      "distribution = \"uniform:0.2:0.4\"\n[[vary]]\nkey = \"damping.cdy\"\n"
+      "distribution = \"uniform:0.9:1.1\"\n",
+      "study.toml");
+  o.uncertainty->options.varied.pop_back();  // a22 only for the closed form; cdy for Sobol
+  const report::ReportData d = report::compute_report_data(samples::idealized_ship(), o);
+  ASSERT_TRUE(d.uncertainty.has_value());
+  const report::UncertaintySection& u = *d.uncertainty;
+  EXPECT_TRUE(u.run.usable()) << u.run.brief_report();
+  EXPECT_EQ(u.run.summary.samples, 4000);
+  ASSERT_EQ(u.speeds.size(), u.p_unstable.size());
+  ASSERT_FALSE(u.speeds.empty());
+  const Vessel v;
+  const double m = v.mass(), m11 = v.mass_matrix()(0, 0);
+  const double d22 = v.linear_damping()(1, 1), d33 = v.linear_damping()(2, 2);
+  const double a11 = samples::idealized_ship().is_idealized()
+                         ? std::get<IdealizedShipInputs>(samples::idealized_ship().inputs).a11_ratio
+                         : 0.0;
+  double previous = 0.0;
+  for (std::size_t k = 0; k < u.speeds.size(); ++k) {
+    const double uu = u.speeds[k];
+    const double t = a11 + d22 * d33 / (m * m11 * uu * uu);
+    const double exact = std::clamp((0.4 - t) / 0.2, 0.0, 1.0);
+    const double p = u.p_unstable[k].estimate;
+    EXPECT_NEAR(p, exact, 4.0 * std::sqrt(exact * (1 - exact) / 4000.0) + 2e-3) << "u = " << uu;
+    EXPECT_GE(p, previous);  // P(unstable) never decreases with speed
+    EXPECT_LE(u.p_unstable[k].lo, p);
+    EXPECT_GE(u.p_unstable[k].hi, p);
+    previous = p;
+  }
+  EXPECT_FALSE(u.histogram.counts.empty());
+  ASSERT_TRUE(u.sobol.has_value());
+  ASSERT_FALSE(u.sobol->result.outputs.empty());
+  // One varied key: it carries all of the variance.
+  EXPECT_NEAR(u.sobol->result.outputs[0].total[0].estimate, 1.0, 0.08);
+  EXPECT_NEAR(u.sobol->result.outputs[0].first[0].estimate, 1.0, 0.08);
 }

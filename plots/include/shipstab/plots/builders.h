@@ -8,6 +8,7 @@
 #include "shipstab/analysis/stability.h"
 #include "shipstab/analysis/steady_turn.h"
 #include "shipstab/analysis/tune.h"
+#include "shipstab/analysis/uncertainty.h"
 #include "shipstab/plots/figure.h"
 #include "shipstab/report/curves.h"
 #include "shipstab/simulation.h"
@@ -53,5 +54,12 @@ Figure tune_history_figure(const analysis::TuneResult& result);
 /// max Re λ(u0) of the vessel before and after tuning, with the target and tuned u_crit marked.
 Figure tune_threshold_figure(const EigenSweep& before, const EigenSweep& after,
                              double target_u_crit, std::optional<double> tuned_u_crit);
+
+/// The report's uncertainty section (analysis/uncertainty.h): u_crit histogram, P(u_crit < u)
+/// with its interval, Sobol indices as bars with bootstrap whiskers.
+Figure u_crit_histogram_figure(const analysis::Histogram& histogram, long samples);
+Figure p_unstable_figure(const std::vector<double>& speeds,
+                         const std::vector<analysis::Proportion>& p);
+Figure sobol_figure(const analysis::UncertaintySobol& sobol);
 
 }  // namespace shipstab::plots

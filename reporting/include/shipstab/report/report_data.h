@@ -17,6 +17,7 @@
 #include "shipstab/analysis/stability.h"
 #include "shipstab/analysis/tune.h"
 #include "shipstab/report/curves.h"
+#include "shipstab/report/uncertainty_study.h"
 #include "shipstab/simulation.h"
 #include "shipstab/vessel.h"
 #include "shipstab/vessel_io.h"
@@ -34,6 +35,8 @@ struct ReportDataOptions {
   /// Target critical speed of the tuning example [m/s], inside the critical-speed search range
   /// of analysis::tune (tune_target_range()), default 3 (tune a22: unstable above 3 m/s).
   double tune_target_u_crit{3.0};
+  /// The uncertainty study of `report --uncertainty FILE.toml`; nullopt: no such section.
+  std::optional<UncertaintyStudy> uncertainty{};
   /// Progress lines (what is being computed, and "warning: ..."); may be empty.
   std::function<void(const std::string&)> progress{};
 };
@@ -154,6 +157,19 @@ struct NomotoSection {
   analysis::NomotoResult result{};
 };
 
+/// Monte Carlo (and Sobol) over the model's parameters (analysis/uncertainty.h).
+struct UncertaintySection {
+  std::string origin{};  ///< the study file
+  analysis::UncertaintyOptions options{};
+  analysis::UncertaintyRun run{};
+  analysis::Histogram histogram{};  ///< of the finite u_crit
+  /// P(u_crit < u) with its 95 % Wilson interval over the report's speed axis.
+  std::vector<double> speeds{};
+  std::vector<analysis::Proportion> p_unstable{};
+  std::optional<analysis::Proportion> p_unstable_at_speed{};  ///< from max Re λ at at_speed
+  std::optional<analysis::UncertaintySobol> sobol{};
+};
+
 struct ReportData {
   /// The analysed model (any form).
   std::shared_ptr<const Model> model{};
@@ -174,7 +190,8 @@ struct ReportData {
   TurnSection turns{};
   /// The note's example (matrix vessels) or a rudder step from straight motion at u_ref.
   SimulationSection simulation{};
-  std::optional<TuningSection> tuning{};  ///< matrix vessels only (tunes a22)
+  std::optional<TuningSection> tuning{};            ///< matrix vessels only (tunes a22)
+  std::optional<UncertaintySection> uncertainty{};  ///< with ReportDataOptions::uncertainty
   /// Sections that could not be computed, and why (also sent to progress as "warning: ...").
   std::vector<std::string> warnings{};
   double seconds{0.0};  ///< wall time of the analyses
