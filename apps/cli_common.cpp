@@ -2,8 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <cctype>
 #include <charconv>
 #include <cmath>
+#include <sstream>
 
 #include "shipstab/vessel_io.h"
 
@@ -243,10 +245,165 @@ void write_output(const OutputOptions& options, std::string_view content) {
   write_output(options.target(), content);
 }
 
+void add_format_option(CLI::App& verb, std::string& format) {
+  add_choice_option(verb, "--format", format, {"auto", "csv", "hdf5"},
+                    "Output format (default auto: HDF5 for an --out name ending in .h5 or "
+                    ".hdf5, else CSV)");
+}
+
 std::string num(double value) {
   if (std::isnan(value)) return "nan";
   if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
   return fmt::format("{}", value);  // shortest round-trip representation
+}
+
+// ---- Help ------------------------------------------------------------------------------------
+
+namespace {
+std::string lower(std::string s) {
+  for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+template <class Choices, class Name>
+std::string choice_names(const Choices& choices, Name name) {
+  std::string names;
+  for (const auto& c : choices) names += (names.empty() ? "" : "|") + name(c);
+  return names;
+}
+
+constexpr std::size_t kHelpWidth = 100;
+constexpr std::size_t kHelpColumn = 34;
+
+// Words of `text` in lines of at most `width` columns, every line after the first indented.
+std::string wrap(std::string_view text, std::size_t width, std::size_t indent) {
+  std::string out, line;
+  std::size_t at = 0;
+  while (at < text.size()) {
+    const std::size_t space = std::min(text.find(' ', at), text.size());
+    const std::string_view word = text.substr(at, space - at);
+    if (!line.empty() && line.size() + 1 + word.size() > width) {
+      out += line + "\n" + std::string(indent, ' ');
+      line.clear();
+    }
+    line += (line.empty() ? "" : " ") + std::string(word);
+    at = space + 1;
+  }
+  return out + line;
+}
+
+// Each paragraph line wrapped at kHelpWidth; lines starting with two spaces (examples) as they
+// are.
+std::string wrap_paragraphs(const std::string& text) {
+  std::string out;
+  std::size_t at = 0;
+  while (at <= text.size()) {
+    const std::size_t nl = std::min(text.find('\n', at), text.size());
+    const std::string_view line(text.data() + at, nl - at);
+    out += line.starts_with("  ") ? std::string(line) : wrap(line, kHelpWidth, 0);
+    if (nl < text.size()) out += '\n';
+    at = nl + 1;
+  }
+  return out;
+}
+
+class HelpFormatter : public CLI::Formatter {
+ public:
+  HelpFormatter() { column_width(kHelpColumn); }
+  // The verb list: the description's first line only.
+  std::string make_subcommand(const CLI::App* sub) const override {
+    const std::string& d = sub->get_description();
+    return make_row(sub->get_display_name(true), d.substr(0, d.find('\n')));
+  }
+  std::string make_option(const CLI::Option* opt, bool is_positional) const override {
+    return make_row(make_option_name(opt, is_positional) + make_option_opts(opt),
+                    make_option_desc(opt));
+  }
+  // " METAVAR", "..." when repeatable, " (required)": no CLI11 internals (TEXT, Excludes: ...).
+  std::string make_option_opts(const CLI::Option* opt) const override {
+    if (opt->get_type_name().empty() || opt->get_positional()) return "";  // a flag
+    std::string text = opt->get_option_text();
+    if (text.empty()) {
+      text = opt->get_single_name();
+      while (!text.empty() && text.front() == '-') text.erase(text.begin());
+      for (auto& c : text)
+        c = c == '-' ? '_' : static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    }
+    if (opt->get_expected_max() == CLI::detail::expected_max_vector_size) text += " ...";
+    return " " + text + (opt->get_required() ? " (required)" : "");
+  }
+  std::string make_description(const CLI::App* app) const override {
+    const std::string d = app->get_description();
+    return d.empty() ? "" : wrap_paragraphs(d) + "\n";
+  }
+  std::string make_footer(const CLI::App* app) const override {
+    const std::string f = app->get_footer();
+    return f.empty() ? "" : "\n" + wrap_paragraphs(f) + "\n";
+  }
+
+ private:
+  // "  name        description wrapped in its column"
+  static std::string make_row(const std::string& left, const std::string& description) {
+    std::string out = "  " + left;
+    if (out.size() + 1 > kHelpColumn)
+      out += "\n" + std::string(kHelpColumn, ' ');
+    else
+      out += std::string(kHelpColumn - out.size(), ' ');
+    return out + wrap(description, kHelpWidth - kHelpColumn, kHelpColumn) + "\n";
+  }
+};
+}  // namespace
+
+CLI::Option* add_choice_transform(CLI::Option* option,
+                                  const std::vector<std::pair<std::string, long>>& choices) {
+  const std::string names = choice_names(choices, [](const auto& c) { return c.first; });
+  option->transform(CLI::Validator(
+      [choices, names](std::string& s) -> std::string {
+        for (const auto& [name, value] : choices)
+          if (lower(s) == name) {
+            s = std::to_string(value);
+            return {};
+          }
+        return fmt::format("'{}': expected {}", s, names);
+      },
+      "", "choice"));
+  option->option_text(names);
+  return option;
+}
+
+CLI::Option* add_choice_option(CLI::App& verb, const std::string& name, std::string& value,
+                               const std::vector<std::string>& choices, const std::string& help) {
+  const std::string names = choice_names(choices, [](const auto& c) { return c; });
+  auto* option = verb.add_option(name, value, help);
+  option->transform(CLI::Validator(
+      [choices, names](std::string& s) -> std::string {
+        for (const auto& c : choices)
+          if (lower(s) == c) {
+            s = c;
+            return {};
+          }
+        return fmt::format("'{}': expected {}", s, names);
+      },
+      "", "choice"));
+  option->option_text(names);
+  return option;
+}
+
+const std::vector<std::pair<std::string, analysis::Subsystem>>& subsystem_choices() {
+  static const std::vector<std::pair<std::string, analysis::Subsystem>> choices{
+      {"sway-yaw", analysis::Subsystem::kSwayYaw},
+      {"velocity", analysis::Subsystem::kVelocity},
+      {"full", analysis::Subsystem::kFull}};
+  return choices;
+}
+
+std::string_view subsystem_name(analysis::Subsystem subsystem) {
+  for (const auto& [name, s] : subsystem_choices())
+    if (s == subsystem) return name;
+  return "?";
+}
+
+void set_help_formatter(CLI::App& app) {
+  app.formatter(std::make_shared<HelpFormatter>());
 }
 
 // ---- JSON ------------------------------------------------------------------------------------

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "output.h"
+#include "shipstab/analysis/stability.h"
 #include "shipstab/kinematics.h"
 #include "shipstab/vessel.h"
 
@@ -120,6 +121,9 @@ std::vector<InputFile> input_files(const VesselOptions& vessel);
 /// Writes the whole content to --out (atomically) or to stdout (checked).
 void write_output(const OutputOptions& options, std::string_view content);
 
+/// --format auto|csv|hdf5 (auto: HDF5 for an --out name ending in .h5 or .hdf5, else CSV).
+void add_format_option(CLI::App& verb, std::string& format);
+
 /// Formats a double round-trip exactly, with "nan"/"inf" spelled out (CSV) — never silently.
 std::string num(double value);
 
@@ -137,6 +141,34 @@ void require_finite(const Json& j, std::string_view what);
 /// The same for one number.
 void require_finite(double value, std::string_view what);
 
+// ---- Help ------------------------------------------------------------------------------------
+
+CLI::Option* add_choice_transform(CLI::Option* option,
+                                  const std::vector<std::pair<std::string, long>>& choices);
+/// An option taking one of `choices` by name (case-insensitive), shown in the help as
+/// "name1|name2|..."; anything else is a usage error listing them.
+template <class E>
+CLI::Option* add_choice_option(CLI::App& verb, const std::string& name, E& value,
+                               const std::vector<std::pair<std::string, E>>& choices,
+                               const std::string& help) {
+  std::vector<std::pair<std::string, long>> numeric;
+  for (const auto& [text, v] : choices) numeric.emplace_back(text, static_cast<long>(v));
+  return add_choice_transform(verb.add_option(name, value, help), numeric);
+}
+/// The --subsystem choices (sway-yaw|velocity|full) and the name of one.
+const std::vector<std::pair<std::string, analysis::Subsystem>>& subsystem_choices();
+std::string_view subsystem_name(analysis::Subsystem subsystem);
+/// The same for a string option (the value kept as the name).
+CLI::Option* add_choice_option(CLI::App& verb, const std::string& name, std::string& value,
+                               const std::vector<std::string>& choices, const std::string& help);
+
+/// The help layout of the whole program: one short line per verb in `shipstab --help`, a
+/// metavariable per option from its name (--u-min U_MIN), choices by name, the verb's details
+/// and example in its footer. Applied to the app and (inherited) every verb.
+void set_help_formatter(CLI::App& app);
+/// "shipstab 0.1.0 (git <revision>)": the version and the git revision of the build.
+std::string version_string();
+
 // One function per verb registers its sub-command (apps/verb_<name>.cpp).
 void register_simulate(CLI::App& app);
 void register_linearize(CLI::App& app);
@@ -151,5 +183,6 @@ void register_nomoto(CLI::App& app);
 void register_vessels(CLI::App& app);
 void register_trim(CLI::App& app);
 void register_uncertainty(CLI::App& app);
+void register_merge(CLI::App& app);
 
 }  // namespace shipstab::cli

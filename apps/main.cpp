@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "cli_common.h"
+#include "hdf5_output.h"
 #include "output.h"
 #include "shipstab/types.h"
 
@@ -25,12 +26,19 @@ int checked_streams(int code) {
 
 int main(int argc, char** argv) {
   using namespace shipstab;
-  cli::init_output_layer();  // signals, umask, fds 0-2 (apps/output.h)
+  cli::init_output_layer();               // signals, umask, fds 0-2 (apps/output.h)
+  cli::h5::set_command_line(argc, argv);  // the command_line attribute of HDF5 files
   CLI::App app{
-      "shipstab — linearization and stability analysis of 3-DOF ship maneuvering models.\n"
-      "SI units and radians everywhere. Exit status: 0 ok, 2 usage error, 1 invalid input or "
-      "numerical failure.",
+      "shipstab - linearization, stability and maneuvering analysis of 3-DOF ship models.\n"
+      "SI units and radians everywhere (degrees only where a flag says deg).",
       "shipstab"};
+  cli::set_help_formatter(app);
+  app.set_version_flag("--version", cli::version_string(), "Print the version and git revision");
+  app.footer(
+      "Run 'shipstab VERB --help' for a verb's flags, details and an example.\n"
+      "Exit status: 0 ok, 2 usage error, 1 invalid input or numerical failure.\n"
+      "Results go to stdout or --out FILE (CSV, JSON, or HDF5 for a .h5 name); progress and "
+      "messages to stderr.");
   app.require_subcommand(1, 1);
   app.failure_message([](const CLI::App*, const CLI::Error& e) {
     return fmt::format("shipstab: error: {} (see --help)\n", shipstab::one_line(e.what()));
@@ -48,6 +56,7 @@ int main(int argc, char** argv) {
   cli::register_vessels(app);
   cli::register_trim(app);
   cli::register_uncertainty(app);
+  cli::register_merge(app);
   try {
     // An unknown verb is named (CLI11 alone would only say that a subcommand is required).
     if (argc > 1 && argv[1][0] != '-') {

@@ -224,6 +224,17 @@ void OutputStream::open() {
   slot_ = register_temp(temp_);
 }
 
+const std::string& OutputStream::open_named(std::string_view format) {
+  if (target_.is_stdout())
+    throw UsageError(
+        fmt::format("{}: {} output needs a file name (not stdout)", target_.flag_, format));
+  open();
+  if (temp_.empty())
+    throw UsageError(fmt::format("{} '{}': {} output needs a regular file", target_.flag_,
+                                 target_.path_, format));
+  return temp_;
+}
+
 void OutputStream::write(std::string_view text) {
   if (target_.is_stdout()) {
     write_stdout(text);

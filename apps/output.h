@@ -68,6 +68,10 @@ class OutputStream {
 
   void open();
   void write(std::string_view text);
+  /// For a library that writes by file name (HDF5): opens as open() and returns the temporary
+  /// file to write, which commit() then renames into place. Refuses stdout and non-regular
+  /// targets (UsageError naming the flag: such a file format needs to seek).
+  const std::string& open_named(std::string_view format);
   void commit();
 
  private:

@@ -10,7 +10,9 @@
 #include <numbers>
 
 #include "cli_common.h"
+#include "hdf5_output.h"
 #include "model_options.h"
+#include "progress.h"
 #include "shipstab/analysis/branch.h"
 #include "shipstab/analysis/trim.h"
 
@@ -22,6 +24,8 @@ struct BranchArgs {
   OutputOptions output{};
   std::string u{}, thrust{}, fr_min{}, fr_max{}, r_max{"0.1"}, from{}, to{};
   std::vector<std::string> inputs{};  // one NAME (continued) and NAME=VALUE (held)
+  std::string format{"auto"};
+  ProgressOptions progress{};
 };
 
 // Every flag, first error first (UsageError naming it), before any work.
@@ -50,14 +54,29 @@ analysis::BranchOptions validate(const BranchArgs& a) {
       throw UsageError(fmt::format("--from {} must be less than --to {}", num(o.from), num(o.to)));
   }
   if (std::string why; !o.is_valid(&why)) throw UsageError("branch: " + why);
+  h5::check_format(a.format, a.output.target());
   a.output.target().check(input_files(a.vessel));
   return o;
 }
 
-// The general branch adds a last column named after the continued input.
-std::string csv(const analysis::BranchResult& b) {
-  std::string out = "s,u,v,r,F_u,F_r,max_real,stability";
-  out += b.general ? "," + b.input + "\n" : "\n";
+// The columns: s,u,v,r,F_u,F_r,max_real,stability, and for a general branch the continued
+// input (its unit from the model).
+std::vector<h5::TableWriter::Column> columns(const analysis::BranchResult& b, const Model& model) {
+  std::vector<h5::TableWriter::Column> c{
+      {"s", "-"},   {"u", "m/s"},   {"v", "m/s"},        {"r", "rad/s"},
+      {"F_u", "N"}, {"F_r", "N m"}, {"max_real", "1/s"}, {"stability", "", true}};
+  if (b.general)
+    c.push_back(
+        {b.input,
+         std::string(model.inputs()[static_cast<std::size_t>(model.input_index(b.input, "--input"))]
+                         .unit)});
+  return c;
+}
+
+std::string csv(const analysis::BranchResult& b, const Model& model) {
+  std::string out;
+  for (const auto& c : columns(b, model)) out += (out.empty() ? "" : ",") + c.name;
+  out += "\n";
   for (const auto& p : b.points) {
     const auto& e = p.equilibrium;
     out +=
@@ -66,6 +85,23 @@ std::string csv(const analysis::BranchResult& b) {
     out += b.general ? "," + num(p.value) + "\n" : "\n";
   }
   return out;
+}
+
+void write_hdf5(const BranchArgs& a, const analysis::BranchResult& b, const Model& model) {
+  h5::File file(a.output.target());
+  file.set_run_attributes("branch", a.vessel.file, model.to_toml());
+  h5::set_attribute(file.id(), "input", std::string_view(b.input));
+  h5::TableWriter table(file.id(), columns(b, model));
+  std::vector<double> row;
+  for (const auto& p : b.points) {
+    const auto& e = p.equilibrium;
+    row = {p.s,        e.nu(0),    e.nu(1),    e.nu(2),
+           e.force(0), e.force(2), e.max_real, static_cast<double>(e.stability)};
+    if (b.general) row.push_back(p.value);
+    table.append(row);
+  }
+  table.flush();
+  file.commit();
 }
 
 constexpr double kDeg = 180.0 / std::numbers::pi;
@@ -175,17 +211,22 @@ void run(const BranchArgs& a) {
     throw UsageError("branch: give --u U (fixed speed) or --thrust FU");
   (void)model->input_index(o.input, "--input");  // names the flag for an unknown input
   if (!vessel_fr) o.held = held_inputs(*model, a, o, assignments);
+  Progress progress("branch", 0.0, "", a.progress);  // continuation: length not known ahead
   const auto b = analysis::continue_branch(*model, Current{}, o);
+  progress.finish();
   if (!b.usable()) throw NumericalFailure("branch: " + b.brief_report());
   const Json summary = summary_json(b, o);
   check_finite(b, summary);
-  if (!a.output.out.empty()) {
-    write_output(a.output, csv(b));
+  if (h5::wants_hdf5(a.format, a.output.out)) {
+    write_hdf5(a, b, *model);
+    write_stdout(a.output.json ? json_text(summary) : summary_text(b, ""));
+  } else if (!a.output.out.empty()) {
+    write_output(a.output, csv(b, *model));
     write_stdout(a.output.json ? json_text(summary) : summary_text(b, ""));
   } else if (a.output.json) {
     write_stdout(json_text(summary));
   } else {
-    write_stdout(csv(b));
+    write_stdout(csv(b, *model));
     write_stderr(summary_text(b, "# "));
   }
 }
@@ -194,14 +235,18 @@ void run(const BranchArgs& a) {
 void register_branch(CLI::App& app) {
   auto args = std::make_shared<BranchArgs>();
   auto* verb = app.add_subcommand(
-      "branch",
+      "branch", "Steady-turn branch by continuation: folds and hysteresis loop width");
+  verb->footer(
       "Steady-turn branch r(F_r) by pseudo-arclength continuation (no current). With --out the "
       "CSV goes to FILE and the summary (folds, loop width; --json for JSON) to stdout; without "
       "--out the CSV goes to stdout and the summary to stderr (or only the JSON summary with "
       "--json). CSV columns: s (scaled arclength), u [m/s], v [m/s], r [rad/s], F_u [N], F_r "
-      "[N m], max_real [1/s], stability");
+      "[N m], max_real [1/s], stability"
+      "\n\nExample:\n  shipstab branch --u 5 --out branch.csv");
   add_vessel_options(*verb, args->vessel);
   add_output_options(*verb, args->output);
+  add_format_option(*verb, args->format);
+  add_progress_options(*verb, args->progress);
   auto* u = verb->add_option("--u", args->u, "Fixed surge speed u [m/s] (thrust adjusted)");
   auto* t = verb->add_option("--thrust", args->thrust, "Fixed thrust F_u [N] (speed free)");
   t->excludes(u);

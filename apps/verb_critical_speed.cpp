@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <map>
 #include <memory>
 #include <optional>
 
@@ -173,26 +172,23 @@ void run(const CriticalSpeedArgs& args) {
 
 void register_critical_speed(CLI::App& app) {
   auto args = std::make_shared<CriticalSpeedArgs>();
-  auto* verb = app.add_subcommand(
-      "critical-speed",
+  auto* verb =
+      app.add_subcommand("critical-speed", "Critical speed where straight motion loses stability");
+  verb->footer(
       "Critical speed: eq. (24) where it applies and the first sign change of max Re(lambda) "
       "in [u-min, u-max] (bracketing + TOMS 748), its kind (pitchfork/hopf), and "
       "d u_crit / d a11, a22, a33. 'Stable throughout the range' is a successful answer; a "
-      "solver that does not converge exits 1");
+      "solver that does not converge exits 1"
+      "\n\nExample:\n  shipstab critical-speed --json");
   add_vessel_options(*verb, args->vessel);
   add_output_options(*verb, args->output);
   verb->add_option("--u-min", args->u_min, "Lower end of the search [m/s], > 0 (default 0.01)");
   verb->add_option("--u-max", args->u_max, "Upper end of the search [m/s] (default 20)");
   verb->add_option("--n-bracket", args->n_bracket,
-                   "Grid intervals scanned for the first sign change (default 64)");
-  const std::map<std::string, analysis::Subsystem> subsystems{
-      {"sway-yaw", analysis::Subsystem::kSwayYaw},
-      {"velocity", analysis::Subsystem::kVelocity},
-      {"full", analysis::Subsystem::kFull}};
-  verb->add_option("--subsystem", args->subsystem,
-                   "Linearization: sway-yaw (2x2, eq. 21), velocity (3x3) or full (6x6); "
-                   "default sway-yaw")
-      ->transform(CLI::CheckedTransformer(subsystems, CLI::ignore_case));
+                   "Grid intervals scanned for the first sign change [-] (default 64)");
+  add_choice_option(*verb, "--subsystem", args->subsystem, subsystem_choices(),
+                    "Linearization: sway-yaw (2x2, eq. 21), velocity (3x3) or full (6x6); "
+                    "default sway-yaw");
   verb->callback([args] { run(*args); });
 }
 

@@ -198,11 +198,13 @@ void run(const LinearizeArgs& a) {
 
 void register_linearize(CLI::App& app) {
   auto args = std::make_shared<LinearizeArgs>();
-  auto* verb = app.add_subcommand(
-      "linearize",
+  auto* verb =
+      app.add_subcommand("linearize", "Jacobians A, B and the offset at one operating point");
+  verb->footer(
       "Analytic Jacobian A = d nu_dot/d nu (3x3, fixed heading), B = M^-1 and the offset f0 at "
       "one operating point; for v = r = 0 also the note's eq. (21) matrix and eq. (22) "
-      "eigenvalues");
+      "eigenvalues"
+      "\n\nExample:\n  shipstab linearize --u 5");
   add_vessel_options(*verb, args->vessel);
   add_output_options(*verb, args->output);
   verb->add_option("--u", args->u, "Surge speed u [m/s]")->required();

@@ -93,10 +93,12 @@ void run(const NomotoArgs& a) {
 
 void register_nomoto(CLI::App& app) {
   auto args = std::make_shared<NomotoArgs>();
-  auto* verb = app.add_subcommand(
-      "nomoto",
+  auto* verb =
+      app.add_subcommand("nomoto", "Nomoto indices K, T1, T2, T3 and the stability criterion C");
+  verb->footer(
       "Nomoto indices K, T1, T2, T3, T = T1 + T2 - T3 and the linear stability criterion C "
-      "from the linearization at the straight-motion trim (any model with a rudder)");
+      "from the linearization at the straight-motion trim (any model with a rudder)"
+      "\n\nExample:\n  shipstab nomoto --vessel data/vessels/mariner.toml");
   add_vessel_options(*verb, args->vessel);
   add_output_options(*verb, args->output);
   verb->add_option("--u", args->u,

@@ -51,11 +51,12 @@ void run(const PivotArgs& a) {
 
 void register_pivot(CLI::App& app) {
   auto args = std::make_shared<PivotArgs>();
-  auto* verb = app.add_subcommand(
-      "pivot",
+  auto* verb = app.add_subcommand("pivot", "Pivot point of steady turns over a range of yaw rates");
+  verb->footer(
       "Pivot point of steady turns (no current) at surge speed u for r = r_max k/n, k = 1..n. "
       "CSV columns: r [rad/s], v [m/s], x_p [m] (eq. 26), x_pr [m] (eq. 28), x_p_linear [m] "
-      "(eq. 27)");
+      "(eq. 27)"
+      "\n\nExample:\n  shipstab pivot --u 5 --r-max 0.05 --n 20");
   add_vessel_options(*verb, args->vessel);
   add_output_options(*verb, args->output, false);
   verb->add_option("--u", args->u, "Surge speed u [m/s] (required)")->required();

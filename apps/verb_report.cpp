@@ -128,13 +128,15 @@ void run(const ReportArgs& a) {
 
 void register_report(CLI::App& app) {
   auto args = std::make_shared<ReportArgs>();
-  auto* verb = app.add_subcommand(
-      "report",
+  auto* verb =
+      app.add_subcommand("report", "Every analysis in one self-contained HTML stability report");
+  verb->footer(
       "Run every analysis and write DIR/index.html: a self-contained stability report (vessel "
       "parameters and matrices, the note's numbers beside the computed ones, eigenvalues, "
       "critical speed, steady turns and folds, pivot point, the note's example simulation, a "
       "tuning example and every figure), plus DIR/report.json, CSV tables and each figure as "
-      "NAME.dat + NAME.gp (+ PNG/SVG when gnuplot is on PATH). Prints the page's path.");
+      "NAME.dat + NAME.gp (+ PNG/SVG when gnuplot is on PATH). Prints the page's path."
+      "\n\nExample:\n  shipstab report --out-dir report");
   add_vessel_options(*verb, args->vessel);
   verb->add_option("--out-dir", args->out_dir,
                    "Output folder, created if missing (its parent must exist) [default: report]");

@@ -3,12 +3,15 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <optional>
 
 #include "cli_common.h"
+#include "hdf5_output.h"
 #include "model_options.h"
+#include "progress.h"
 #include "shipstab/analysis/stability.h"
 #include "shipstab/scenario.h"
 #include "shipstab/vessel_io.h"
@@ -25,6 +28,8 @@ struct SimulateOptions {
   std::string integrator;
   std::string duration{}, dt{}, output_interval{}, abs_tol{}, rel_tol{}, max_steps{};
   std::string rudder_deg{}, n{};
+  std::string format{"auto"};
+  ProgressOptions progress{};
   CLI::App* verb{nullptr};
   bool given(const char* flag) const { return verb->count(flag) > 0; }
 };
@@ -116,31 +121,83 @@ std::string optional_num(const std::optional<double>& v) {
   return v ? num(*v) : std::string();
 }
 
-// The trajectory CSV: t,x,y,psi,u,v,r first (DESIGN.md), then derived columns. An empty field
-// means "undefined" (χ, β at U = 0; β_r at U_r = 0; x_p, x_pr at r = 0), never a made-up number.
-// A model with a rudder adds delta_cmd,delta [rad] (commanded, actual); with a propeller
-// n_cmd,n [1/s].
+// The trajectory: t,x,y,psi,u,v,r first (DESIGN.md), then derived columns. An undefined value
+// (χ, β at U = 0; β_r at U_r = 0; x_p, x_pr at r = 0) is an empty CSV field and NaN in HDF5,
+// never a made-up number. A model with a rudder adds delta_cmd,delta [rad] (commanded, actual);
+// with a propeller n_cmd,n [1/s].
+std::vector<h5::TableWriter::Column> trajectory_columns(const Model& model) {
+  std::vector<h5::TableWriter::Column> c{
+      {"t", "s"},     {"x", "m"},     {"y", "m"},        {"psi", "rad"}, {"u", "m/s"},
+      {"v", "m/s"},   {"r", "rad/s"}, {"U", "m/s"},      {"chi", "rad"}, {"beta", "rad"},
+      {"u_r", "m/s"}, {"v_r", "m/s"}, {"beta_r", "rad"}, {"U_r", "m/s"}, {"x_p", "m"},
+      {"x_pr", "m"},  {"F_u", "N"},   {"F_v", "N"},      {"F_r", "N m"}};
+  if (model.rudder()) c.insert(c.end(), {{"delta_cmd", "rad"}, {"delta", "rad"}});
+  if (model.propeller()) c.insert(c.end(), {{"n_cmd", "1/s"}, {"n", "1/s"}});
+  return c;
+}
+
+void trajectory_row(const Sample& s, const Current& current, const Model& model,
+                    std::vector<std::optional<double>>& row) {
+  const Vec3 nu_r = s.nu - current_velocity(current, s.p(2));
+  row = {s.t,
+         s.p(0),
+         s.p(1),
+         s.p(2),
+         s.nu(0),
+         s.nu(1),
+         s.nu(2),
+         speed(s.nu),
+         course_angle(s.p(2), s.nu),
+         drift_angle(s.nu),
+         nu_r(0),
+         nu_r(1),
+         relative_drift_angle(nu_r),
+         relative_speed(nu_r),
+         pivot_point(s.nu),
+         relative_pivot_point(nu_r),
+         s.force(0),
+         s.force(1),
+         s.force(2)};
+  if (model.rudder()) row.insert(row.end(), {s.delta_cmd, s.delta});
+  if (model.propeller()) row.insert(row.end(), {s.n_cmd, s.n});
+}
+
 std::string trajectory_csv(const SimulationResult& result, const Current& current,
                            const Model& model) {
-  const bool rudder = model.rudder().has_value(), propeller = model.propeller().has_value();
-  std::string out = "t,x,y,psi,u,v,r,U,chi,beta,u_r,v_r,beta_r,U_r,x_p,x_pr,F_u,F_v,F_r";
-  out += std::string(rudder ? ",delta_cmd,delta" : "") + (propeller ? ",n_cmd,n" : "") + "\n";
+  std::string out;
+  for (const auto& c : trajectory_columns(model)) out += (out.empty() ? "" : ",") + c.name;
+  out += '\n';
   out.reserve(out.size() + result.samples.size() * 200);
+  std::vector<std::optional<double>> row;
   for (const Sample& s : result.samples) {
-    const Vec3 nu_r = s.nu - current_velocity(current, s.p(2));
-    fmt::format_to(std::back_inserter(out),
-                   "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", num(s.t),
-                   num(s.p(0)), num(s.p(1)), num(s.p(2)), num(s.nu(0)), num(s.nu(1)), num(s.nu(2)),
-                   num(speed(s.nu)), optional_num(course_angle(s.p(2), s.nu)),
-                   optional_num(drift_angle(s.nu)), num(nu_r(0)), num(nu_r(1)),
-                   optional_num(relative_drift_angle(nu_r)), num(relative_speed(nu_r)),
-                   optional_num(pivot_point(s.nu)), optional_num(relative_pivot_point(nu_r)),
-                   num(s.force(0)), num(s.force(1)), num(s.force(2)));
-    if (rudder) fmt::format_to(std::back_inserter(out), ",{},{}", num(s.delta_cmd), num(s.delta));
-    if (propeller) fmt::format_to(std::back_inserter(out), ",{},{}", num(s.n_cmd), num(s.n));
+    trajectory_row(s, current, model, row);
+    for (std::size_t i = 0; i < row.size(); ++i) {
+      if (i > 0) out += ',';
+      out += optional_num(row[i]);
+    }
     out += '\n';
   }
   return out;
+}
+
+void write_trajectory_hdf5(const OutputTarget& target, const SimulationResult& result,
+                           const Scenario& scenario, const Model& model,
+                           const std::string& vessel_file) {
+  h5::File file(target);
+  file.set_run_attributes("simulate", vessel_file, model.to_toml());
+  h5::set_attribute(file.id(), "integrator", to_string(scenario.options.integrator));
+  h5::TableWriter table(file.id(), trajectory_columns(model));
+  std::vector<std::optional<double>> row;
+  std::vector<double> values;
+  for (const Sample& s : result.samples) {
+    trajectory_row(s, scenario.input.current, model, row);
+    values.clear();
+    for (const auto& v : row)
+      values.push_back(v.value_or(std::numeric_limits<double>::quiet_NaN()));
+    table.append(values);
+  }
+  table.flush();
+  file.commit();
 }
 
 // ½ νᵀ M_RB ν + ½ ν_rᵀ M_A ν_r for the matrix vessel; ½ ν_rᵀ M ν_r for another model.
@@ -258,6 +315,7 @@ void run(const SimulateOptions& o) {
   std::vector<InputFile> inputs = input_files(o.vessel);
   if (!o.scenario.empty()) inputs.push_back({"--scenario", o.scenario});
   const OutputTarget target = o.output.target();
+  h5::check_format(o.format, target);
   target.check(inputs);
   Scenario scenario;
   const std::unique_ptr<Model> model = load_inputs(o, scenario);
@@ -269,7 +327,9 @@ void run(const SimulateOptions& o) {
   check_commands(*model, scenario.input, flags, o.scenario);
   prepare_initial_state(*model, scenario);
 
+  Progress progress("simulate", 0.0, "", o.progress);  // the integrator reports no steps
   const SimulationResult result = simulate(*model, scenario.input, scenario.options);
+  progress.finish();
   if (!result.ok())
     throw NumericalFailure(fmt::format("simulation failed: {}", result.brief_report()));
   for (const Sample& s : result.samples)
@@ -277,6 +337,12 @@ void run(const SimulateOptions& o) {
       throw NumericalFailure(fmt::format("simulation: non-finite state at t = {} s", num(s.t)));
   const Json summary = summary_json(result, scenario, *model);
   require_finite(summary, "simulate");
+  if (h5::wants_hdf5(o.format, o.output.out)) {
+    const std::string vessel_file = o.vessel.file.empty() ? scenario.vessel_file : o.vessel.file;
+    write_trajectory_hdf5(target, result, scenario, *model, vessel_file);
+    write_stdout(o.output.json ? json_text(summary) : summary_text(summary));
+    return;
+  }
   const std::string csv = trajectory_csv(result, scenario.input.current, *model);
   if (o.output.out.empty()) {
     write_stdout(csv);
@@ -291,14 +357,17 @@ void run(const SimulateOptions& o) {
 
 void register_simulate(CLI::App& app) {
   auto opts = std::make_shared<SimulateOptions>();
-  auto* verb = app.add_subcommand(
-      "simulate",
+  auto* verb = app.add_subcommand("simulate", "Simulate the model in time: trajectory CSV or HDF5");
+  verb->footer(
       "Simulate the model in time; trajectory CSV t,x,y,psi,u,v,r,U,chi,beta,u_r,v_r,beta_r,U_r,"
       "x_p,x_pr,F_u,F_v,F_r (SI, rad; empty field = undefined), plus delta_cmd,delta for a "
-      "model with a rudder and n_cmd,n with a propeller");
+      "model with a rudder and n_cmd,n with a propeller"
+      "\n\nExample:\n  shipstab simulate --initial-velocity 5,0,0.01 --duration 300 --out run.h5");
   opts->verb = verb;
   add_vessel_options(*verb, opts->vessel);
   add_output_options(*verb, opts->output);
+  add_format_option(*verb, opts->format);
+  add_progress_options(*verb, opts->progress);
   add_file_option(*verb, "--scenario", opts->scenario,
                   "Scenario file (TOML): initial state, current, force steps, duration");
   verb->add_option("--initial-pose", opts->pose, "x,y,psi [m, m, rad] (default 0,0,0)");
@@ -317,8 +386,8 @@ void register_simulate(CLI::App& app) {
   verb->add_option("--n", opts->n,
                    "Constant propeller command [1/s] (models with a propeller; overrides the "
                    "scenario's [[propeller]] steps)");
-  verb->add_option("--integrator", opts->integrator, "rk4 | adaptive (default adaptive)")
-      ->check(CLI::IsMember({"rk4", "adaptive"}));
+  add_choice_option(*verb, "--integrator", opts->integrator, {"rk4", "adaptive"},
+                    "Fixed-step RK4 or adaptive Dormand-Prince (default adaptive)");
   verb->callback([opts] { run(*opts); });
 }
 

@@ -178,12 +178,14 @@ void run(const TrimArgs& a) {
 
 void register_trim(CLI::App& app) {
   auto args = std::make_shared<TrimArgs>();
-  auto* verb = app.add_subcommand(
-      "trim",
+  auto* verb = app.add_subcommand("trim", "Trim: hold u (and r, v), solve for the free inputs");
+  verb->footer(
       "Trim (generalized equilibrium, no current): hold u (and r, v), free some inputs, solve "
       "tau = 0 by damped Newton; prints status, iterations, residual, nu, every input and the "
       "eigenvalues of the linearization at the trim (both sides at a kink). Exit 1 if it does "
-      "not converge or a free input leaves its range");
+      "not converge or a free input leaves its range"
+      "\n\nExample:\n  shipstab trim --vessel data/vessels/mariner.toml --u 7.7 --r 0.01 --free "
+      "delta");
   add_vessel_options(*verb, args->vessel);
   add_output_options(*verb, args->output);
   verb->add_option("--u", args->u, "Held surge speed u [m/s] (required)");

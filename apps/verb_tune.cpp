@@ -11,6 +11,7 @@
 
 #include "cli_common.h"
 #include "model_options.h"
+#include "progress.h"
 #include "shipstab/analysis/tune.h"
 #include "shipstab/vessel_io.h"
 
@@ -21,6 +22,7 @@ namespace {
 struct TuneArgs {
   VesselOptions vessel{};
   OutputOptions output{};
+  ProgressOptions progress{};
   std::vector<std::string> free{};
   std::string target_critical_speed{};
   std::string target_growth_rate{};
@@ -341,7 +343,9 @@ void run(const TuneArgs& a) {
   const TuneRequest q = validate(a);
   const std::unique_ptr<Model> model = resolve_model(a.vessel);  // file/--set errors: exit 1
   const std::vector<FreeParameter> free = free_parameters(a, *model);
+  Progress progress("tune", 0.0, "", a.progress);  // NLopt: the evaluations are not reported
   const TuneResult result = tune(*model, free, q.targets, q.options);
+  progress.finish();
   const bool write = result.usable();
   const Json summary = json_summary(result, a.output.out, write);
   if (write) {
@@ -365,14 +369,17 @@ void run(const TuneArgs& a) {
 
 void register_tune(CLI::App& app) {
   auto args = std::make_shared<TuneArgs>();
-  auto* verb = app.add_subcommand(
-      "tune",
+  auto* verb =
+      app.add_subcommand("tune", "Tune added-mass parameters to meet target stability figures");
+  verb->footer(
       "Tune added-mass parameters (NLopt) to meet a critical speed, a growth rate and/or a pivot "
       "point; writes the tuned vessel file (--out) and prints a summary. The tuned file is only "
-      "written when every target is met; a missed target exits 1 and prints the closest point.");
+      "written when every target is met; a missed target exits 1 and prints the closest point."
+      "\n\nExample:\n  shipstab tune --free a22 --target-critical-speed 6 --out tuned.toml");
   add_vessel_options(*verb, args->vessel);
   add_file_option(*verb, "--out", args->output.out, "Tuned vessel file to write (TOML), required");
   verb->add_flag("--json", args->output.json, "Print the summary as JSON");
+  add_progress_options(*verb, args->progress);
   verb->add_option("--free", args->free,
                    "Free parameter (repeatable): any key of the vessel file's parameter table or "
                    "an alias, e.g. a11, a22, a33 (ratios on the idealized ship, absolute on a "

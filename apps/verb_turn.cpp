@@ -182,9 +182,11 @@ void run(const TurnArgs& a) {
 void register_turn(CLI::App& app) {
   auto args = std::make_shared<TurnArgs>();
   auto* verb = app.add_subcommand(
-      "turn",
+      "turn", "Steady turns: at given u and r, or every equilibrium under fixed inputs");
+  verb->footer(
       "Steady turns without current: --u/--r gives the turn (v, F_u, F_r, eigenvalues, pivot "
-      "point); --force and/or --input NAME=VALUE give every equilibrium under those fixed inputs");
+      "point); --force and/or --input NAME=VALUE give every equilibrium under those fixed inputs"
+      "\n\nExample:\n  shipstab turn --u 5 --r 0.01");
   add_vessel_options(*verb, args->vessel);
   add_output_options(*verb, args->output);
   auto* u = verb->add_option("--u", args->u, "Surge speed u [m/s] (with --r)");

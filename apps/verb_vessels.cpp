@@ -67,9 +67,11 @@ void run(const VesselsArgs& a) {
 
 void register_vessels(CLI::App& app) {
   auto args = std::make_shared<VesselsArgs>();
-  auto* verb = app.add_subcommand("vessels",
-                                  "List the shipped vessel files (data/vessels in the build "
-                                  "tree, else the installed share/shipstab/vessels)");
+  auto* verb = app.add_subcommand("vessels", "List the shipped vessel files");
+  verb->footer(
+      "List the shipped vessel files (data/vessels in the build "
+      "tree, else the installed share/shipstab/vessels)"
+      "\n\nExample:\n  shipstab vessels");
   add_output_options(*verb, args->output);
   verb->add_option("--dir", args->dir, "List this folder instead");
   verb->callback([args] { run(*args); });
