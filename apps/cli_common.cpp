@@ -225,6 +225,7 @@ VesselSpec resolve_spec(const VesselOptions& options) {
 CLI::Option* add_file_option(CLI::App& verb, const std::string& name, std::string& value,
                              const std::string& help) {
   return verb.add_option(name, value, help)
+      ->option_text(name == "--out-dir" ? "DIR" : "FILE")
       ->check(CLI::Validator(
           [](std::string& s) { return s.empty() ? std::string("empty file name") : std::string(); },
           "FILE"));
@@ -337,7 +338,7 @@ class HelpFormatter : public CLI::Formatter {
   }
   std::string make_footer(const CLI::App* app) const override {
     const std::string f = app->get_footer();
-    return f.empty() ? "" : "\n" + wrap_paragraphs(f) + "\n";
+    return f.empty() ? "" : wrap_paragraphs(f) + "\n";
   }
 
  private:

@@ -246,7 +246,7 @@ Handle creation_properties(const std::vector<hsize_t>& chunk, hid_t type, const 
   Handle dcpl(check(H5Pcreate(H5P_DATASET_CREATE), "H5Pcreate"), H5Pclose);
   check(H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data()), "H5Pset_chunk");
   check(H5Pset_shuffle(dcpl.get()), "H5Pset_shuffle");
-  check(H5Pset_deflate(dcpl.get(), 4), "H5Pset_deflate");
+  check(H5Pset_deflate(dcpl.get(), 1), "H5Pset_deflate");  // level 1: as small as 4 here, faster
   check(H5Pset_obj_track_times(dcpl.get(), false), "H5Pset_obj_track_times");
   if (fill != nullptr) check(H5Pset_fill_value(dcpl.get(), type, fill), "H5Pset_fill_value");
   return dcpl;

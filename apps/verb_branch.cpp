@@ -234,8 +234,8 @@ void run(const BranchArgs& a) {
 }  // namespace
 void register_branch(CLI::App& app) {
   auto args = std::make_shared<BranchArgs>();
-  auto* verb = app.add_subcommand(
-      "branch", "Steady-turn branch by continuation: folds and hysteresis loop width");
+  auto* verb =
+      app.add_subcommand("branch", "Steady-turn branch by continuation: folds, loop width");
   verb->footer(
       "Steady-turn branch r(F_r) by pseudo-arclength continuation (no current). With --out the "
       "CSV goes to FILE and the summary (folds, loop width; --json for JSON) to stdout; without "

@@ -216,7 +216,7 @@ void register_linearize(CLI::App& app) {
   verb->add_flag("--equilibrium", args->equilibrium,
                  "Require an equilibrium (|nu_dot| <= tolerance * scale), else exit 1");
   verb->add_option("--tolerance", args->tolerance,
-                   "Relative equilibrium tolerance for --equilibrium (default 1e-8)");
+                   "Relative equilibrium tolerance [-] for --equilibrium (default 1e-8)");
   add_input_option(*verb, args->inputs,
                    "NAME=VALUE (repeatable): hold an input of a model with inputs beyond the "
                    "force (e.g. delta, n) at VALUE in its straight trim at --u");

@@ -61,7 +61,7 @@ void register_pivot(CLI::App& app) {
   add_output_options(*verb, args->output, false);
   verb->add_option("--u", args->u, "Surge speed u [m/s] (required)")->required();
   verb->add_option("--r-max", args->r_max, "Largest yaw rate [rad/s], > 0, default 0.05");
-  verb->add_option("--n", args->n, "Number of yaw rates, 1..1000000, default 50");
+  verb->add_option("--n", args->n, "Number of yaw rates [-], 1..1000000, default 50");
   verb->callback([args] { run(*args); });
 }
 

@@ -377,9 +377,9 @@ void register_simulate(CLI::App& app) {
   verb->add_option("--duration", opts->duration, "Duration [s] (default 100)");
   verb->add_option("--dt", opts->dt, "RK4 step / adaptive initial step [s] (default 0.05)");
   verb->add_option("--output-interval", opts->output_interval, "Sample spacing [s] (default 1)");
-  verb->add_option("--abs-tol", opts->abs_tol, "Adaptive absolute tolerance (default 1e-8)");
-  verb->add_option("--rel-tol", opts->rel_tol, "Adaptive relative tolerance (default 1e-8)");
-  verb->add_option("--max-steps", opts->max_steps, "Step limit (default 1e7)");
+  verb->add_option("--abs-tol", opts->abs_tol, "Adaptive absolute tolerance [-] (default 1e-8)");
+  verb->add_option("--rel-tol", opts->rel_tol, "Adaptive relative tolerance [-] (default 1e-8)");
+  verb->add_option("--max-steps", opts->max_steps, "Step limit [-] (default 1e7)");
   verb->add_option("--rudder-deg", opts->rudder_deg,
                    "Constant rudder command [deg] (> 0 turns to starboard; models with a rudder; "
                    "overrides the scenario's [[rudder]] steps)");

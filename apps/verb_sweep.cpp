@@ -235,8 +235,8 @@ void run(const SweepArgs& a) {
 
 void register_sweep(CLI::App& app) {
   auto args = std::make_shared<SweepArgs>();
-  auto* verb = app.add_subcommand(
-      "sweep", "Eigenvalues of straight motion over speeds (and parameters): stability maps");
+  auto* verb =
+      app.add_subcommand("sweep", "Eigenvalues of straight motion over speeds and parameters");
   verb->footer(
       "Eigenvalues about straight motion (u0, 0, 0), no current, over a u0 grid, optionally x one "
       "or two vessel parameters (a stability map). The parameter grid uses --n-param (--n is the "

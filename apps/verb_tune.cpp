@@ -411,9 +411,10 @@ void register_tune(CLI::App& app) {
                        " (default LN_BOBYQA; LD_* use analytic eq. (24) or central-difference "
                        "gradients)");
   verb->add_option("--maxeval", args->maxeval,
-                   "NLopt evaluation budget, integer >= 1 (default 3000)");
-  verb->add_option("--xtol", args->xtol,
-                   "NLopt relative x tolerance on the normalised parameters, > 0 (default 1e-13)");
+                   "NLopt evaluation budget [-], integer >= 1 (default 3000)");
+  verb->add_option(
+      "--xtol", args->xtol,
+      "NLopt relative x tolerance on the normalised parameters [-], > 0 (default 1e-13)");
   add_file_option(*verb, "--history", args->history,
                   "Write the objective per evaluation as CSV (evaluation,objective,feasible,keys)");
   verb->callback([args] { run(*args); });

@@ -181,8 +181,7 @@ void run(const TurnArgs& a) {
 }  // namespace
 void register_turn(CLI::App& app) {
   auto args = std::make_shared<TurnArgs>();
-  auto* verb = app.add_subcommand(
-      "turn", "Steady turns: at given u and r, or every equilibrium under fixed inputs");
+  auto* verb = app.add_subcommand("turn", "Steady turns at given u and r, or under fixed inputs");
   verb->footer(
       "Steady turns without current: --u/--r gives the turn (v, F_u, F_r, eigenvalues, pivot "
       "point); --force and/or --input NAME=VALUE give every equilibrium under those fixed inputs"

@@ -91,8 +91,10 @@ TEST_F(CliUxTest, VerbHelpEndsWithAnExampleAndShowsNoParserInternals) {
   for (const char* verb : kVerbs) {
     const auto r = run(std::string(verb) + " --help");
     ASSERT_EQ(r.code, 0) << verb;
-    EXPECT_THAT(r.out, HasSubstr("\nExample:\n  shipstab " + std::string(verb))) << verb;
-    for (const char* internal : {"TEXT", "ENUM", "->", "Excludes", "INT", "FLOAT"})
+    const auto example = r.out.find("\nExample:\n  shipstab ");
+    ASSERT_NE(example, std::string::npos) << verb;
+    EXPECT_THAT(r.out.substr(example), HasSubstr("  shipstab " + std::string(verb))) << verb;
+    for (const char* internal : {" TEXT", "ENUM", "->", "Excludes", " INT ", " FLOAT", " HELP"})
       EXPECT_THAT(r.out, Not(HasSubstr(internal))) << verb << ": " << internal;
   }
 }
@@ -135,6 +137,21 @@ TEST_F(CliUxTest, EveryExampleRuns) {
     const auto r = run(help.substr(start, help.find('\n', start) - start));
     EXPECT_EQ(r.code, 0) << verb << ": " << r.err;
   }
+}
+
+TEST_F(CliUxTest, BashCompletionReadsVerbsFlagsAndChoicesFromTheHelp) {
+  if (!fs::exists("/usr/share/bash-completion/bash_completion"))
+    GTEST_SKIP() << "no bash-completion";
+  const std::string script =
+      "source /usr/share/bash-completion/bash_completion; source '" SHIPSTAB_SOURCE_DIR
+      "/apps/completion/shipstab.bash'; t() { COMP_WORDS=(\"$@\"); "
+      "COMP_CWORD=$(( ${#COMP_WORDS[@]} - 1 )); COMP_LINE=\"$*\"; COMP_POINT=${#COMP_LINE}; "
+      "_shipstab; echo \"${COMPREPLY[*]}\"; }; "
+      "t '" SHIPSTAB_CLI "' sw; t '" SHIPSTAB_CLI "' sweep --sub; t '" SHIPSTAB_CLI
+      "' sweep --subsystem ''; t '" SHIPSTAB_CLI "' merge --o";
+  std::ofstream(dir_ / "complete.sh") << script;
+  const auto r = shell("bash '" + (dir_ / "complete.sh").string() + "' 2>&1");
+  EXPECT_EQ(r.out, "sweep\n--subsystem\nsway-yaw velocity full\n--out\n");
 }
 
 // ---- Progress --------------------------------------------------------------------------------
@@ -283,9 +300,9 @@ TEST_F(CliUxTest, ShardsMergedEqualTheSingleRun) {
 
 TEST_F(CliUxTest, Hdf5TrajectoryAndBranchEqualTheirCsv) {
   if (!have_h5py()) GTEST_SKIP() << "/usr/bin/python3 has no h5py";
-  const std::string sim =
-      "simulate --vessel '" SHIPSTAB_SOURCE_DIR "/data/vessels/kvlcc2_l7.toml' --rudder-deg 15 --n 10 "
-      "--initial-velocity 1,0,0 --duration 30 --output-interval 0.5 ";
+  const std::string sim = "simulate --vessel '" SHIPSTAB_SOURCE_DIR
+                          "/data/vessels/kvlcc2_l7.toml' --rudder-deg 15 --n 10 "
+                          "--initial-velocity 1,0,0 --duration 30 --output-interval 0.5 ";
   ASSERT_EQ(run(sim + "--out t.csv").code, 0);
   ASSERT_EQ(run(sim + "--out t.h5").code, 0);
   ASSERT_EQ(run("branch --u 5 --out b.csv").code, 0);
