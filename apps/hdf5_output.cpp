@@ -30,7 +30,7 @@ void quiet() {
   static const Quiet once;
 }
 
-constexpr hsize_t kChunkElements = 32768;  // 256 KiB of doubles per chunk
+constexpr hsize_t kChunkElements = 32768;      // 256 KiB of doubles per chunk
 constexpr std::size_t kCacheBytes = 4U << 20;  // per dataset: a few chunks in grid order
 
 // Chunk dimensions of a dataset of dimensions `dims`: the trailing dimensions whole while they
