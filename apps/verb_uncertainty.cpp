@@ -312,11 +312,13 @@ void run(const UncertaintyArgs& a) {
 void register_uncertainty(CLI::App& app) {
   auto args = std::make_shared<UncertaintyArgs>();
   auto* verb = app.add_subcommand(
-      "uncertainty",
+      "uncertainty", "Monte Carlo and Sobol indices of u_crit over uncertain parameters");
+  verb->footer(
       "Monte Carlo of the critical speed u_crit (eq. 24 where it applies, the numerical root "
       "otherwise), and with --at-speed of max Re lambda, P(unstable) and Nomoto T1, K, over "
       "vessel parameters drawn from distributions; or Sobol indices (--sobol). The summary goes "
-      "to stdout (text or --json), the per-sample CSV to --out.");
+      "to stdout (text or --json), the per-sample CSV to --out."
+      "\n\nExample:\n  shipstab uncertainty --vary a22=normal:0.7:0.05 --samples 1000 --seed 1");
   add_vessel_options(*verb, args->vessel);
   add_file_option(*verb, "--out", args->output.out,
                   "Per-sample CSV: index,<keys>,outcome,u_crit,max_real,nomoto_T1,nomoto_K");
