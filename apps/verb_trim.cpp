@@ -185,7 +185,7 @@ void register_trim(CLI::App& app) {
       "eigenvalues of the linearization at the trim (both sides at a kink). Exit 1 if it does "
       "not converge or a free input leaves its range"
       "\n\nExample:\n  shipstab trim --vessel data/vessels/mariner.toml --u 7.7 --r 0.01 --free "
-      "delta");
+      "delta,F_u");
   add_vessel_options(*verb, args->vessel);
   add_output_options(*verb, args->output);
   verb->add_option("--u", args->u, "Held surge speed u [m/s] (required)");
