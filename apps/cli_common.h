@@ -21,6 +21,7 @@
 
 #include "output.h"
 #include "shipstab/kinematics.h"
+#include "shipstab/simulation.h"
 #include "shipstab/vessel.h"
 
 namespace shipstab::cli {
@@ -137,6 +138,11 @@ void require_finite(const Json& j, std::string_view what);
 /// The same for one number.
 void require_finite(double value, std::string_view what);
 
+/// The trajectory CSV of `simulate` (t,x,y,psi,u,v,r first, DESIGN.md; then derived columns,
+/// delta_cmd,delta for a model with a rudder, n_cmd,n with a propeller), also every maneuver's.
+std::string trajectory_csv(const std::vector<Sample>& samples, const Current& current,
+                           const Model& model);
+
 // One function per verb registers its sub-command (apps/verb_<name>.cpp).
 void register_simulate(CLI::App& app);
 void register_linearize(CLI::App& app);
@@ -151,5 +157,7 @@ void register_nomoto(CLI::App& app);
 void register_vessels(CLI::App& app);
 void register_trim(CLI::App& app);
 void register_uncertainty(CLI::App& app);
+void register_maneuver(CLI::App& app);
+void register_imo(CLI::App& app);
 
 }  // namespace shipstab::cli

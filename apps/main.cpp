@@ -48,6 +48,8 @@ int main(int argc, char** argv) {
   cli::register_vessels(app);
   cli::register_trim(app);
   cli::register_uncertainty(app);
+  cli::register_maneuver(app);
+  cli::register_imo(app);
   try {
     // An unknown verb is named (CLI11 alone would only say that a subcommand is required).
     if (argc > 1 && argv[1][0] != '-') {

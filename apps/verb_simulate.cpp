@@ -112,37 +112,6 @@ void apply_flags(const SimulateOptions& o, const SimulateFlags& f, Scenario& sce
   }
 }
 
-std::string optional_num(const std::optional<double>& v) {
-  return v ? num(*v) : std::string();
-}
-
-// The trajectory CSV: t,x,y,psi,u,v,r first (DESIGN.md), then derived columns. An empty field
-// means "undefined" (χ, β at U = 0; β_r at U_r = 0; x_p, x_pr at r = 0), never a made-up number.
-// A model with a rudder adds delta_cmd,delta [rad] (commanded, actual); with a propeller
-// n_cmd,n [1/s].
-std::string trajectory_csv(const SimulationResult& result, const Current& current,
-                           const Model& model) {
-  const bool rudder = model.rudder().has_value(), propeller = model.propeller().has_value();
-  std::string out = "t,x,y,psi,u,v,r,U,chi,beta,u_r,v_r,beta_r,U_r,x_p,x_pr,F_u,F_v,F_r";
-  out += std::string(rudder ? ",delta_cmd,delta" : "") + (propeller ? ",n_cmd,n" : "") + "\n";
-  out.reserve(out.size() + result.samples.size() * 200);
-  for (const Sample& s : result.samples) {
-    const Vec3 nu_r = s.nu - current_velocity(current, s.p(2));
-    fmt::format_to(std::back_inserter(out),
-                   "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", num(s.t),
-                   num(s.p(0)), num(s.p(1)), num(s.p(2)), num(s.nu(0)), num(s.nu(1)), num(s.nu(2)),
-                   num(speed(s.nu)), optional_num(course_angle(s.p(2), s.nu)),
-                   optional_num(drift_angle(s.nu)), num(nu_r(0)), num(nu_r(1)),
-                   optional_num(relative_drift_angle(nu_r)), num(relative_speed(nu_r)),
-                   optional_num(pivot_point(s.nu)), optional_num(relative_pivot_point(nu_r)),
-                   num(s.force(0)), num(s.force(1)), num(s.force(2)));
-    if (rudder) fmt::format_to(std::back_inserter(out), ",{},{}", num(s.delta_cmd), num(s.delta));
-    if (propeller) fmt::format_to(std::back_inserter(out), ",{},{}", num(s.n_cmd), num(s.n));
-    out += '\n';
-  }
-  return out;
-}
-
 // ½ νᵀ M_RB ν + ½ ν_rᵀ M_A ν_r for the matrix vessel; ½ ν_rᵀ M ν_r for another model.
 double final_kinetic_energy(const Model& model, const Current& current, const Sample& last) {
   if (const auto* vessel = dynamic_cast<const Vessel*>(&model))
@@ -277,7 +246,7 @@ void run(const SimulateOptions& o) {
       throw NumericalFailure(fmt::format("simulation: non-finite state at t = {} s", num(s.t)));
   const Json summary = summary_json(result, scenario, *model);
   require_finite(summary, "simulate");
-  const std::string csv = trajectory_csv(result, scenario.input.current, *model);
+  const std::string csv = trajectory_csv(result.samples, scenario.input.current, *model);
   if (o.output.out.empty()) {
     write_stdout(csv);
     if (o.output.json) write_stderr(summary.dump() + "\n");  // one line: stderr
@@ -288,6 +257,37 @@ void run(const SimulateOptions& o) {
 }
 
 }  // namespace
+
+static std::string optional_num(const std::optional<double>& v) {
+  return v ? num(*v) : std::string();
+}
+
+// The trajectory CSV: t,x,y,psi,u,v,r first (DESIGN.md), then derived columns. An empty field
+// means "undefined" (χ, β at U = 0; β_r at U_r = 0; x_p, x_pr at r = 0), never a made-up number.
+// A model with a rudder adds delta_cmd,delta [rad] (commanded, actual); with a propeller
+// n_cmd,n [1/s].
+std::string trajectory_csv(const std::vector<Sample>& samples, const Current& current,
+                           const Model& model) {
+  const bool rudder = model.rudder().has_value(), propeller = model.propeller().has_value();
+  std::string out = "t,x,y,psi,u,v,r,U,chi,beta,u_r,v_r,beta_r,U_r,x_p,x_pr,F_u,F_v,F_r";
+  out += std::string(rudder ? ",delta_cmd,delta" : "") + (propeller ? ",n_cmd,n" : "") + "\n";
+  out.reserve(out.size() + samples.size() * 200);
+  for (const Sample& s : samples) {
+    const Vec3 nu_r = s.nu - current_velocity(current, s.p(2));
+    fmt::format_to(std::back_inserter(out),
+                   "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", num(s.t),
+                   num(s.p(0)), num(s.p(1)), num(s.p(2)), num(s.nu(0)), num(s.nu(1)), num(s.nu(2)),
+                   num(speed(s.nu)), optional_num(course_angle(s.p(2), s.nu)),
+                   optional_num(drift_angle(s.nu)), num(nu_r(0)), num(nu_r(1)),
+                   optional_num(relative_drift_angle(nu_r)), num(relative_speed(nu_r)),
+                   optional_num(pivot_point(s.nu)), optional_num(relative_pivot_point(nu_r)),
+                   num(s.force(0)), num(s.force(1)), num(s.force(2)));
+    if (rudder) fmt::format_to(std::back_inserter(out), ",{},{}", num(s.delta_cmd), num(s.delta));
+    if (propeller) fmt::format_to(std::back_inserter(out), ",{},{}", num(s.n_cmd), num(s.n));
+    out += '\n';
+  }
+  return out;
+}
 
 void register_simulate(CLI::App& app) {
   auto opts = std::make_shared<SimulateOptions>();

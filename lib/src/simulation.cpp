@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <boost/math/tools/toms748_solve.hpp>
 #include <boost/numeric/odeint.hpp>
 #include <cmath>
 
@@ -218,16 +219,19 @@ struct Commands {
 template <class State, class Traits>
 class Runner {
  public:
-  Runner(const SimulationOptions& options, Traits traits, std::vector<double> bounds)
+  Runner(const SimulationOptions& options, Traits traits, std::vector<double> bounds,
+         const std::vector<SimulationEvent>& events)
       : o_(options),
         traits_(std::move(traits)),
         bounds_(std::move(bounds)),
-        times_(output_times(options)) {
+        times_(output_times(options)),
+        events_(events) {
     result_.samples.reserve(times_.size());
   }
 
   SimulationResult run(State x) {
     double t_a = 0.0;
+    for (std::size_t k = 0; k < events_.size(); ++k) g_prev_.push_back(g_of(k, 0.0, x));
     std::size_t next_bound = 1;
     while (t_a < o_.duration - time_tol(o_.duration)) {
       while (next_bound < bounds_.size() && bounds_[next_bound] <= t_a + time_tol(t_a))
@@ -238,11 +242,13 @@ class Runner {
       const bool ok = o_.integrator == Integrator::kRk4 ? rk4_segment(system, x, t_a, t_b)
                                                         : adaptive_segment(system, x, t_a, t_b);
       if (!ok) return result_;
+      if (result_.stopped_by_event) return result_;
       traits_.end_segment(t_b, x);
       t_a = t_b;
     }
     emit_reached(o_.duration, x);
     result_.final_time = o_.duration;
+    result_.final_p = Vec3(x[0], x[1], x[2]);
     return result_;
   }
 
@@ -251,6 +257,53 @@ class Runner {
     result_.status = status;
     result_.message = std::move(message);
     result_.final_time = t;
+    return false;
+  }
+
+  double g_of(std::size_t k, double t, const State& x) const {
+    return events_[k].g(t, Vec3(x[0], x[1], x[2]), Vec3(x[3], x[4], x[5]));
+  }
+  bool crossed(std::size_t k, double ga, double gb) const {
+    const int d = events_[k].direction;
+    return (d >= 0 && ga < 0.0 && gb >= 0.0) || (d <= 0 && ga > 0.0 && gb <= 0.0);
+  }
+
+  // Locates the events that cross in (t_a, t_b] (state_at(t): the state at t in that interval,
+  // state_at(t_b) = x_b), records them in time order up to the first terminal one; a terminal
+  // hit ends the run there (its sample last). Returns true when the run stopped.
+  template <class StateAt>
+  bool check_events(double t_a, double t_b, const State& x_b, const StateAt& state_at) {
+    if (events_.empty()) return false;
+    std::vector<std::pair<double, std::size_t>> found;
+    for (std::size_t k = 0; k < events_.size(); ++k) {
+      const double ga = g_prev_[k], gb = g_of(k, t_b, x_b);
+      g_prev_[k] = gb;
+      if (!crossed(k, ga, gb)) continue;
+      auto f = [&](double t) { return g_of(k, t, state_at(t)); };
+      boost::uintmax_t iterations = 200;
+      const auto bracket = boost::math::tools::toms748_solve(
+          f, t_a, t_b, ga, gb, boost::math::tools::eps_tolerance<double>(50), iterations);
+      // The end past the crossing, so a restart there does not see it again.
+      found.emplace_back(f(bracket.first) == 0.0 ? bracket.first : bracket.second, k);
+    }
+    std::sort(found.begin(), found.end());
+    for (const auto& [t, k] : found) {
+      const State x = state_at(t);
+      const Sample s = traits_.sample(t, x);
+      result_.events.push_back(
+          EventHit{static_cast<int>(k), t, Vec3(x[0], x[1], x[2]), s.nu, s.delta, s.n});
+      if (!events_[k].terminal) continue;
+      while (next_out_ < times_.size() && times_[next_out_] < t - time_tol(t)) {
+        result_.samples.push_back(traits_.sample(times_[next_out_], state_at(times_[next_out_])));
+        ++next_out_;
+      }
+      if (result_.samples.empty() || result_.samples.back().t < t - time_tol(t))
+        result_.samples.push_back(s);
+      result_.stopped_by_event = true;
+      result_.final_time = t;
+      result_.final_p = Vec3(x[0], x[1], x[2]);
+      return true;
+    }
     return false;
   }
 
@@ -276,12 +329,21 @@ class Runner {
         if (result_.steps >= o_.max_steps)
           return fail(SimulationStatus::kTooManySteps,
                       fmt::format("more than {} steps at t = {} s", o_.max_steps, t), t);
+        const State x_old = x;
+        const double t_old = t;
         rk4_do_step(system, x, t, h);
         ++result_.steps;
         t = (k + 1 == n) ? t_event : t + h;
         if (!finite(x))
           return fail(SimulationStatus::kNonFinite,
                       fmt::format("state became non-finite at t = {} s", t), t);
+        const auto state_at = [&](double s) {
+          if (s >= t) return x;
+          State y = x_old;
+          if (s > t_old) rk4_do_step(system, y, t_old, s - t_old);
+          return y;
+        };
+        if (check_events(t_old, t, x, state_at)) return true;
       }
       emit_reached(t, x);
     }
@@ -316,6 +378,17 @@ class Runner {
                     fmt::format("step size {:.3g} s below the minimum {:.3g} s at t = {} s",
                                 stepper.current_time_step(), o_.min_step, t_now),
                     t_now);
+      const double t_end = std::min(t_now, t_b);
+      const auto state_at = [&](double s) {
+        State y{};
+        stepper.calc_state(s, y);
+        return y;
+      };
+      if (!events_.empty()) {
+        State x_end{};
+        stepper.calc_state(t_end, x_end);
+        if (check_events(t, t_end, x_end, state_at)) return true;
+      }
       // Output samples that fall in [t_a, t_b] (the segment's start only for the first one).
       while (next_out_ < times_.size() && times_[next_out_] <= std::min(t_now, t_b)) {
         stepper.calc_state(times_[next_out_], out);
@@ -332,6 +405,8 @@ class Runner {
   Traits traits_;
   std::vector<double> bounds_;
   std::vector<double> times_;
+  const std::vector<SimulationEvent>& events_;
+  std::vector<double> g_prev_{};
   std::size_t next_out_{0};
   SimulationResult result_{};
 };
@@ -425,6 +500,10 @@ void validate_input(const Model& model, const SimulationInput& input,
   }
   if (input.delta0) require_finite(*input.delta0, "initial rudder angle");
   if (input.n0) require_finite(*input.n0, "initial propeller speed");
+  for (std::size_t k = 0; k < input.events.size(); ++k)
+    if (!input.events[k].g || std::abs(input.events[k].direction) > 1)
+      throw InvalidInput(
+          fmt::format("event {}: needs a function and a direction in {{-1, 0, 1}}", k + 1));
 }
 
 // 0, every force/command step inside (0, duration), duration.
@@ -460,7 +539,8 @@ SimulationResult simulate(const Model& model, const SimulationInput& input,
   std::vector<double> bounds = segment_bounds(input, options.duration);
   const auto* vessel = dynamic_cast<const Vessel*>(&model);
   if (vessel) {  // the note's ship: 6 states, eq. (9) of kinetics.h directly
-    Runner<State6, VesselTraits> runner(options, VesselTraits{vessel, &input}, std::move(bounds));
+    Runner<State6, VesselTraits> runner(options, VesselTraits{vessel, &input}, std::move(bounds),
+                                        input.events);
     return runner.run(
         State6{input.p0(0), input.p0(1), input.p0(2), input.nu0(0), input.nu0(1), input.nu0(2)});
   }
@@ -475,7 +555,7 @@ SimulationResult simulate(const Model& model, const SimulationInput& input,
   if (const auto pr = model.propeller()) traits.act.propeller_lag = pr->time_constant;
   const double delta0 = input.delta0.value_or(traits.commands.delta_cmd(0.0));
   const double n0 = input.n0.value_or(traits.commands.n_cmd(0.0));
-  Runner<State8, ModelTraits> runner(options, std::move(traits), std::move(bounds));
+  Runner<State8, ModelTraits> runner(options, std::move(traits), std::move(bounds), input.events);
   return runner.run(State8{input.p0(0), input.p0(1), input.p0(2), input.nu0(0), input.nu0(1),
                            input.nu0(2), delta0, n0});
 }

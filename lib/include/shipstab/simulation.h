@@ -9,6 +9,7 @@
 // integrated exactly) and the propeller takes the command at once.
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -66,6 +67,26 @@ struct SimulationOptions {
   bool is_valid(std::string* why) const;
 };
 
+/// An event of a run (cf. scipy's solve_ivp events): a time where g(t, p, ν) crosses zero in
+/// `direction` (+1: from < 0 to ≥ 0, −1: from > 0 to ≤ 0, 0: either). Located exactly: by TOMS 748
+/// on the adaptive integrator's dense output, or (RK4) on the crossing step restarted with the
+/// shorter length; p has the unwrapped heading ψ. A terminal event ends the run at its first hit.
+struct SimulationEvent {
+  std::function<double(double t, const Vec3& p, const Vec3& nu)> g{};
+  int direction{0};
+  bool terminal{false};
+};
+
+/// One located event: the state at the crossing (p with the unwrapped heading).
+struct EventHit {
+  int event{0};  ///< index into SimulationInput::events
+  double t{0.0};
+  Vec3 p{Vec3::Zero()};
+  Vec3 nu{Vec3::Zero()};
+  double delta{0.0};  ///< actual rudder angle [rad]
+  double n{0.0};      ///< actual shaft speed [1/s]
+};
+
 struct SimulationInput {
   Vec3 p0{Vec3::Zero()};   ///< initial inertial pose [x, y, ψ]
   Vec3 nu0{Vec3::Zero()};  ///< initial body velocity [u, v, r]
@@ -78,6 +99,8 @@ struct SimulationInput {
   /// Initial actual rudder angle [rad] / shaft speed [1/s]; unset: the initial command.
   std::optional<double> delta0{};
   std::optional<double> n0{};
+  /// Events to locate (none: the run is exactly as without them).
+  std::vector<SimulationEvent> events{};
 };
 
 struct Sample {
@@ -96,11 +119,15 @@ std::string_view to_string(SimulationStatus status);
 
 struct SimulationResult {
   SimulationStatus status{SimulationStatus::kSuccess};
-  std::string message{};          ///< why it stopped, when not kSuccess
-  std::vector<Sample> samples{};  ///< t = 0, Δ, 2Δ, …, duration (up to the failure)
-  long steps{0};                  ///< accepted steps
-  long rejected_steps{0};         ///< adaptive only
-  double final_time{0.0};         ///< time reached
+  std::string message{};           ///< why it stopped, when not kSuccess
+  std::vector<Sample> samples{};   ///< t = 0, Δ, 2Δ, …, duration (up to the failure)
+  long steps{0};                   ///< accepted steps
+  long rejected_steps{0};          ///< adaptive only
+  double final_time{0.0};          ///< time reached
+  std::vector<EventHit> events{};  ///< located events in time order
+  /// A terminal event ended the run at final_time: samples end with the state at the event.
+  bool stopped_by_event{false};
+  Vec3 final_p{Vec3::Zero()};  ///< pose at final_time with the unwrapped heading
   bool ok() const { return status == SimulationStatus::kSuccess; }
   std::string brief_report() const;
 };

@@ -1,0 +1,191 @@
+// The spiral tests (by continuation and by simulation), the reverse spiral and the crash stop.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "maneuver_common.h"
+#include "shipstab/analysis/maneuver.h"
+
+namespace shipstab::analysis {
+
+using detail::deg;
+using detail::PhaseRunner;
+
+namespace {
+
+std::vector<double> rudder_steps(double rudder, double step) {
+  const long n = std::lround(std::ceil(rudder / step - 1e-9));
+  std::vector<double> d;
+  for (long k = 0; k <= 2 * n; ++k)
+    d.push_back(std::clamp(rudder - static_cast<double>(k) * step, -rudder, rudder));
+  for (long k = 2 * n - 1; k >= 0; --k) d.push_back(d[static_cast<std::size_t>(k)]);
+  return d;
+}
+
+// Holds each rudder angle until the motion settles (r over the last fifth of the hold changes
+// by less than 1e-4 U/L, else kNotSteady at the end); r at the end of each hold.
+bool simulated_spiral(PhaseRunner& run, double rudder, double step, SpiralResult& out) {
+  run.record = false;
+  const double hold = 0.25 * run.options.max_duration * run.time_scale;
+  const double r_tol = 1e-4 / run.time_scale;
+  for (const double d : rudder_steps(rudder, step)) {
+    if (!run.phase(d, {}, 0.8 * hold)) {
+      out.status = ManeuverStatus::kSimulationFailed;
+      out.message = run.failure();
+      return false;
+    }
+    const double r_before = run.state.nu(2);
+    if (!run.phase(d, {}, 0.2 * hold)) {
+      out.status = ManeuverStatus::kSimulationFailed;
+      out.message = run.failure();
+      return false;
+    }
+    const bool settled = std::abs(run.state.nu(2) - r_before) <= r_tol;
+    out.simulated.push_back(SpiralPoint{d, run.state.nu(2), run.state.nu(0), true, settled});
+    if (!settled && out.status == ManeuverStatus::kOk) {
+      out.status = ManeuverStatus::kNotSteady;
+      out.message = fmt::format(
+          "spiral: the yaw rate at {:.4g} deg rudder does not settle in {:.6g} s", deg(d), hold);
+    }
+  }
+  // Loop: rudder angles where the down and up passes settle on opposite signs of r.
+  const std::size_t n = out.simulated.size();
+  int in_loop = 0;
+  for (std::size_t k = 0; k < n / 2; ++k) {
+    const double r_down = out.simulated[k].r, r_up = out.simulated[n - 1 - k].r;
+    if (r_down * r_up < 0.0 && std::abs(r_down - r_up) > 10.0 * r_tol) ++in_loop;
+  }
+  out.simulated_loop_width = static_cast<double>(in_loop) * step;
+  return true;
+}
+
+// The branch stops a step short of ±A: the equilibria at δ = ±A themselves (Newton from the
+// last point), so the curve spans the whole rudder range.
+void add_branch_ends(const Model& model, const BranchResult& branch, double rudder,
+                     SpiralResult& out) {
+  if (branch.points.empty()) return;
+  const int i_delta = model.input_index("delta", "spiral");
+  for (const bool front : {true, false}) {
+    const BranchPoint& p = front ? branch.points.front() : branch.points.back();
+    const double target = p.value < 0.0 ? -rudder : rudder;
+    if (std::abs(p.value - target) < 1e-12 * rudder) continue;
+    InputVec in = p.equilibrium.input;
+    in(i_delta) = target;
+    Vec3 nu = p.equilibrium.nu;
+    int iterations = 0;
+    if (solve_equilibrium(model, in, nu, 1e-11, 50, &iterations) != EquilibriumStatus::kConverged)
+      continue;
+    const Equilibrium e = make_equilibrium(model, nu, in);
+    const SpiralPoint sp{target, nu(2), nu(0), e.stability == Stability::kStable, true};
+    if (front)
+      out.continuation.insert(out.continuation.begin(), sp);
+    else
+      out.continuation.push_back(sp);
+  }
+}
+
+}  // namespace
+
+SpiralResult spiral(const Model& model_in, double u, double rudder, bool simulate, double step,
+                    const ManeuverOptions& options) {
+  detail::check_options(options);
+  detail::check_rudder(model_in, rudder, "spiral");
+  if (!(rudder > 0.0))
+    throw InvalidInput(fmt::format("spiral: rudder must be > 0, got {}", rudder));
+  if (simulate && !(step > 0.0 && step <= rudder))
+    throw InvalidInput(fmt::format("spiral: the step must be in (0, rudder], got {}", step));
+  const auto model = detail::at_speed(model_in, u);
+  SpiralResult out;
+  out.start = detail::straight_start(*model, u);
+  if (!out.start.ok) {
+    out.status = ManeuverStatus::kTrimFailed;
+    out.message = out.start.message;
+    return out;
+  }
+  BranchOptions bo;
+  bo.mode = BranchMode::kFixedSpeed;
+  bo.u = u;
+  bo.input = "delta";
+  bo.from = -rudder;
+  bo.to = rudder;
+  bo.held = out.start.input;
+  bo.r_max = 4.0 * out.start.speed / out.start.length;
+  bo.max_step = 0.02;  // dense enough to draw and interpolate r(δ)
+  const BranchResult branch = continue_branch(*model, Current{}, bo);
+  if (!branch.usable()) {
+    out.status = ManeuverStatus::kNotReached;
+    out.message =
+        fmt::format("spiral: the continuation in delta failed: {}", branch.brief_report());
+    return out;
+  }
+  for (const BranchPoint& p : branch.points)
+    out.continuation.push_back(SpiralPoint{p.value, p.equilibrium.nu(2), p.equilibrium.nu(0),
+                                           p.equilibrium.stability == Stability::kStable, true});
+  add_branch_ends(*model, branch, rudder, out);
+  out.loop_width = branch.loop_width;
+  if (simulate) {
+    PhaseRunner run(*model, out.start, options);
+    simulated_spiral(run, rudder, step, out);
+  }
+  return out;
+}
+
+std::string SpiralResult::brief_report() const {
+  if (!usable()) return fmt::format("{}: {}", to_string(status), message);
+  return fmt::format("spiral: {} continuation points, loop width {}", continuation.size(),
+                     loop_width ? fmt::format("{:.4g} deg", deg(*loop_width)) : "none");
+}
+
+// ---- Crash stop ------------------------------------------------------------------------------
+
+StoppingResult stopping(const Model& model_in, double u, const ManeuverOptions& options) {
+  detail::check_options(options);
+  const auto prop = model_in.propeller();
+  if (!prop || !model_in.find_input("n"))
+    throw InvalidInput(fmt::format("stopping: the {} model '{}' has no propeller (inputs: {})",
+                                   model_in.form(), model_in.name(), model_in.input_names()));
+  if (!(prop->min_n < 0.0))
+    throw InvalidInput(fmt::format(
+        "stopping: the propeller data of '{}' covers ahead running only (n >= {} 1/s): no crash "
+        "stop",
+        model_in.name(), prop->min_n));
+  detail::check_rudder(model_in, 0.0, "stopping");
+  const auto model = detail::at_speed(model_in, u);
+  StoppingResult out;
+  out.start = detail::straight_start(*model, u);
+  if (!out.start.ok) {
+    out.status = ManeuverStatus::kTrimFailed;
+    out.message = out.start.message;
+    return out;
+  }
+  PhaseRunner run(*model, out.start, options);
+  run.n_cmd = prop->min_n;
+  const SimulationEvent stopped{[](double, const Vec3&, const Vec3& nu) { return nu(0); }, -1,
+                                true};
+  if (!run.phase(out.start.delta0, {stopped}, options.max_duration * run.time_scale)) {
+    out.status = ManeuverStatus::kSimulationFailed;
+    out.message = run.failure();
+  } else if (!run.last.stopped_by_event) {
+    out.status = ManeuverStatus::kNotReached;
+    out.message =
+        fmt::format("stopping: the surge speed does not reach 0 in {:.6g} s", run.last.final_time);
+  } else {
+    out.time = run.state.t;
+    const Vec3 a = run.along_across(run.state.p);
+    out.head_reach = a(0);
+    out.lateral_deviation = a(1);
+    std::vector<Sample> before(run.trajectory.begin(), run.trajectory.end() - 1);
+    out.track_reach = detail::track_length(before, run.state.p);
+  }
+  out.trajectory = std::move(run.trajectory);
+  return out;
+}
+
+std::string StoppingResult::brief_report() const {
+  if (!usable()) return fmt::format("{}: {}", to_string(status), message);
+  return fmt::format("stopping: track reach {:.6g} m, head reach {:.6g} m in {:.6g} s", track_reach,
+                     head_reach, time);
+}
+
+}  // namespace shipstab::analysis

@@ -1,0 +1,216 @@
+// `shipstab maneuver KIND`: the standard maneuvers of analysis/maneuver.h on any model with a
+// rudder, from a trimmed straight run at --u (default: the model's design_speed).
+//   turning          --rudder-deg A [--side starboard|port]
+//   zigzag           --rudder-deg A --heading-deg H [--first starboard|port]
+//   initial-turning  [--side starboard|port]
+//   spiral           [--rudder-deg A (20)] [--simulate [--step-deg S (1)]]
+//   pull-out         [--rudder-deg A (35 or the limit)] [--side: the trajectory written]
+//   stopping
+//   identify-kt      [--rudder-deg A (10)] [--heading-deg H (10)] [--first]
+// Results on stdout (text, or --json); --out FILE writes the trajectory CSV (as `simulate`; the
+// spiral: its r(delta) points).
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <memory>
+#include <numbers>
+
+#include "cli_common.h"
+#include "maneuver_json.h"
+#include "model_options.h"
+#include "shipstab/analysis/maneuver.h"
+#include "shipstab/analysis/nomoto.h"
+
+namespace shipstab::cli {
+namespace {
+
+constexpr std::array<std::string_view, 7> kKinds{
+    "turning", "zigzag", "initial-turning", "spiral", "pull-out", "stopping", "identify-kt"};
+
+struct ManeuverArgs {
+  std::string kind{};
+  VesselOptions vessel{};
+  OutputOptions output{};
+  std::string u{}, rudder_deg{}, heading_deg{}, side{}, first{}, step_deg{}, tolerance{};
+  bool simulate{false};
+};
+
+struct ManeuverFlags {
+  std::optional<double> u{}, rudder{}, heading{};
+  int side{1}, first{1};
+  double step{std::numbers::pi / 180.0};
+  analysis::ManeuverOptions options{};
+};
+
+int parse_side(const std::string& text, std::string_view flag) {
+  if (text.empty() || text == "starboard") return 1;
+  if (text == "port") return -1;
+  throw UsageError(fmt::format("{} '{}': expected starboard or port", flag, text));
+}
+
+void only_for(bool given, std::string_view flag, bool allowed, std::string_view kinds) {
+  if (given && !allowed) throw UsageError(fmt::format("{} applies to {} only", flag, kinds));
+}
+
+ManeuverFlags validate(const ManeuverArgs& a) {
+  if (std::find(kKinds.begin(), kKinds.end(), a.kind) == kKinds.end())
+    throw UsageError(fmt::format(
+        "KIND '{}': expected turning, zigzag, initial-turning, spiral, pull-out, stopping or "
+        "identify-kt",
+        a.kind));
+  const std::string& k = a.kind;
+  ManeuverFlags f;
+  if (!a.u.empty()) f.u = parse_quantity(a.u, "--u", bounds::kPositiveSpeed);
+  const bool rudder_kind =
+      k == "turning" || k == "zigzag" || k == "spiral" || k == "pull-out" || k == "identify-kt";
+  only_for(!a.rudder_deg.empty(), "--rudder-deg", rudder_kind,
+           "turning, zigzag, spiral, pull-out and identify-kt");
+  if (!a.rudder_deg.empty())
+    f.rudder = parse_quantity(a.rudder_deg, "--rudder-deg", Bounds{0.0, 90.0, "deg", true}) *
+               std::numbers::pi / 180.0;
+  if ((k == "turning" || k == "zigzag") && !f.rudder)
+    throw UsageError(fmt::format("--rudder-deg is required for {}", k));
+  const bool heading_kind = k == "zigzag" || k == "identify-kt";
+  only_for(!a.heading_deg.empty(), "--heading-deg", heading_kind, "zigzag and identify-kt");
+  if (!a.heading_deg.empty())
+    f.heading = parse_quantity(a.heading_deg, "--heading-deg", Bounds{0.0, 180.0, "deg", true}) *
+                std::numbers::pi / 180.0;
+  if (f.heading && *f.heading >= std::numbers::pi)
+    throw UsageError("--heading-deg must be below 180 deg");
+  if (k == "zigzag" && !f.heading) throw UsageError("--heading-deg is required for zigzag");
+  only_for(!a.side.empty(), "--side", k == "turning" || k == "initial-turning" || k == "pull-out",
+           "turning, initial-turning and pull-out");
+  f.side = parse_side(a.side, "--side");
+  only_for(!a.first.empty(), "--first", heading_kind, "zigzag and identify-kt");
+  f.first = parse_side(a.first, "--first");
+  only_for(a.simulate, "--simulate", k == "spiral", "spiral");
+  only_for(!a.step_deg.empty(), "--step-deg", a.simulate, "spiral --simulate");
+  if (!a.step_deg.empty())
+    f.step = parse_quantity(a.step_deg, "--step-deg", Bounds{0.0, 90.0, "deg", true}) *
+             std::numbers::pi / 180.0;
+  if (!a.tolerance.empty())
+    f.options.tolerance = parse_quantity(a.tolerance, "--tolerance", Bounds{0.0, 1e-3, "", true});
+  std::string why;
+  if (!f.options.is_valid(&why)) throw UsageError(fmt::format("--tolerance: {}", why));
+  return f;
+}
+
+double rudder_limit(const Model& model) {
+  const auto r = model.rudder();
+  if (!r)
+    throw InvalidInput(fmt::format("maneuver: the {} model '{}' has no rudder (inputs: {})",
+                                   model.form(), model.name(), model.input_names()));
+  return r->max_angle;
+}
+
+void fail_unless(bool usable, std::string_view report) {
+  if (!usable) throw NumericalFailure(report);
+}
+
+struct Output {
+  Json json;
+  std::string csv;
+};
+
+Output run_kind(const ManeuverArgs& a, const ManeuverFlags& f, const Model& model, double u) {
+  using namespace analysis;
+  const double limit = rudder_limit(model);
+  const std::string& k = a.kind;
+  Output o;
+  if (k == "turning") {
+    const TurningResult r = turning(model, u, f.side * *f.rudder, f.options);
+    fail_unless(r.usable(), r.brief_report());
+    o.json = turning_json(r);
+    o.csv = trajectory_csv(r.trajectory, Current{}, model);
+  } else if (k == "zigzag") {
+    const ZigzagResult r = zigzag(model, u, *f.rudder, *f.heading, f.first, f.options);
+    fail_unless(r.usable(), r.brief_report());
+    o.json = zigzag_json(r);
+    o.csv = trajectory_csv(r.trajectory, Current{}, model);
+  } else if (k == "initial-turning") {
+    const InitialTurningResult r = initial_turning(model, u, f.side, f.options);
+    fail_unless(r.usable(), r.brief_report());
+    o.json = initial_turning_json(r);
+    o.csv = trajectory_csv(r.trajectory, Current{}, model);
+  } else if (k == "spiral") {
+    const double rudder = f.rudder.value_or(std::min(20.0 * std::numbers::pi / 180.0, limit));
+    const SpiralResult r = spiral(model, u, rudder, a.simulate, f.step, f.options);
+    fail_unless(r.usable(), r.brief_report());
+    o.json = spiral_json(r);
+    o.csv = spiral_csv(r);
+  } else if (k == "pull-out") {
+    const double rudder = f.rudder.value_or(std::min(35.0 * std::numbers::pi / 180.0, limit));
+    const PullOutResult r = pull_out(model, u, rudder, f.options);
+    fail_unless(r.usable(), r.brief_report());
+    o.json = pull_out_json(r);
+    o.csv = trajectory_csv(r.trajectory[f.side > 0 ? 0 : 1], Current{}, model);
+  } else if (k == "stopping") {
+    const StoppingResult r = stopping(model, u, f.options);
+    fail_unless(r.usable(), r.brief_report());
+    o.json = stopping_json(r);
+    o.csv = trajectory_csv(r.trajectory, Current{}, model);
+  } else {
+    const double ten = 10.0 * std::numbers::pi / 180.0;
+    const ZigzagResult z =
+        zigzag(model, u, f.rudder.value_or(ten), f.heading.value_or(ten), f.first, f.options);
+    fail_unless(z.usable(), z.brief_report());
+    const KtFit fit = fit_first_order_nomoto(z.trajectory);
+    o.json = identify_kt_json(z, fit, nomoto(model, u));
+    o.csv = trajectory_csv(z.trajectory, Current{}, model);
+  }
+  return o;
+}
+
+void run(const ManeuverArgs& a) {
+  const ManeuverFlags f = validate(a);
+  const OutputTarget target = a.output.target();
+  target.check(input_files(a.vessel));
+  const std::unique_ptr<Model> model = resolve_model(a.vessel);
+  double u = 0.0;
+  if (f.u)
+    u = *f.u;
+  else if (model->parameters().find("design_speed"))
+    u = model->get("design_speed");
+  else
+    throw UsageError("--u is required for a model without a design_speed");
+  if (f.rudder && *f.rudder > rudder_limit(*model))
+    throw InvalidInput(fmt::format("--rudder-deg {}: beyond the model's rudder limit {:.6g} deg",
+                                   a.rudder_deg, rudder_limit(*model) * 180.0 / std::numbers::pi));
+  Output o = run_kind(a, f, *model, u);
+  Json j;
+  j["kind"] = a.kind;
+  j["vessel"] = model->name();
+  j["u"] = u;
+  for (auto& [key, value] : o.json.items()) j[key] = value;
+  require_finite(j, fmt::format("maneuver {}", a.kind));
+  if (!a.output.out.empty()) write_output(target, o.csv);
+  write_stdout(a.output.json ? json_text(j) : maneuver_text(j));
+}
+
+}  // namespace
+
+void register_maneuver(CLI::App& app) {
+  auto a = std::make_shared<ManeuverArgs>();
+  auto* verb = app.add_subcommand(
+      "maneuver",
+      "IMO standard maneuvers from a trimmed straight run: turning, zigzag, initial-turning, "
+      "spiral, pull-out, stopping, identify-kt (any model with a rudder)");
+  verb->add_option("KIND", a->kind,
+                   "turning|zigzag|initial-turning|spiral|pull-out|stopping|"
+                   "identify-kt")
+      ->required();
+  add_vessel_options(*verb, a->vessel);
+  verb->add_option("--out", a->output.out, "Write the trajectory CSV here (spiral: r(delta))");
+  verb->add_flag("--json", a->output.json, "Results as JSON on stdout");
+  verb->add_option("--u", a->u, "Test speed [m/s] (default: the model's design_speed)");
+  verb->add_option("--rudder-deg", a->rudder_deg, "Ordered rudder angle magnitude [deg]");
+  verb->add_option("--heading-deg", a->heading_deg, "Zig-zag heading change [deg]");
+  verb->add_option("--side", a->side, "starboard (default) or port");
+  verb->add_option("--first", a->first, "Zig-zag: side of the first rudder (starboard)");
+  verb->add_flag("--simulate", a->simulate, "Spiral: also by simulation (slow)");
+  verb->add_option("--step-deg", a->step_deg, "Spiral --simulate: rudder step [deg] (1)");
+  verb->add_option("--tolerance", a->tolerance, "Integrator tolerance (1e-9)");
+  verb->callback([a] { run(*a); });
+}
+
+}  // namespace shipstab::cli
