@@ -130,6 +130,16 @@ std::string spiral_csv(const SpiralResult& r) {
   return out;
 }
 
+Json reverse_spiral_json(const ReverseSpiralResult& r) {
+  Json j;
+  j["start"] = start_json(r.start);
+  j["controller_period"] = r.controller_period;
+  j["gain"] = r.gain;
+  j["points"] = points_json(r.points);
+  j["status"] = to_string(r.status);
+  return j;
+}
+
 Json pull_out_json(const PullOutResult& r) {
   Json j;
   j["start"] = start_json(r.start);

@@ -15,6 +15,7 @@ Json turning_json(const analysis::TurningResult& r);
 Json zigzag_json(const analysis::ZigzagResult& r);
 Json initial_turning_json(const analysis::InitialTurningResult& r);
 Json spiral_json(const analysis::SpiralResult& r);
+Json reverse_spiral_json(const analysis::ReverseSpiralResult& r);
 Json pull_out_json(const analysis::PullOutResult& r);
 Json stopping_json(const analysis::StoppingResult& r);
 Json identify_kt_json(const analysis::ZigzagResult& z, const analysis::KtFit& fit,

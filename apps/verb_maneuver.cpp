@@ -24,8 +24,9 @@
 namespace shipstab::cli {
 namespace {
 
-constexpr std::array<std::string_view, 7> kKinds{
-    "turning", "zigzag", "initial-turning", "spiral", "pull-out", "stopping", "identify-kt"};
+constexpr std::array<std::string_view, 8> kKinds{"turning",  "zigzag",         "initial-turning",
+                                                 "spiral",   "reverse-spiral", "pull-out",
+                                                 "stopping", "identify-kt"};
 
 struct ManeuverArgs {
   std::string kind{};
@@ -55,16 +56,15 @@ void only_for(bool given, std::string_view flag, bool allowed, std::string_view 
 ManeuverFlags validate(const ManeuverArgs& a) {
   if (std::find(kKinds.begin(), kKinds.end(), a.kind) == kKinds.end())
     throw UsageError(fmt::format(
-        "KIND '{}': expected turning, zigzag, initial-turning, spiral, pull-out, stopping or "
-        "identify-kt",
+        "KIND '{}': expected turning, zigzag, initial-turning, spiral, reverse-spiral, pull-out, "
+        "stopping or identify-kt",
         a.kind));
   const std::string& k = a.kind;
   ManeuverFlags f;
   if (!a.u.empty()) f.u = parse_quantity(a.u, "--u", bounds::kPositiveSpeed);
-  const bool rudder_kind =
-      k == "turning" || k == "zigzag" || k == "spiral" || k == "pull-out" || k == "identify-kt";
+  const bool rudder_kind = k != "initial-turning" && k != "stopping";
   only_for(!a.rudder_deg.empty(), "--rudder-deg", rudder_kind,
-           "turning, zigzag, spiral, pull-out and identify-kt");
+           "turning, zigzag, spiral, reverse-spiral, pull-out and identify-kt");
   if (!a.rudder_deg.empty())
     f.rudder = parse_quantity(a.rudder_deg, "--rudder-deg", Bounds{0.0, 90.0, "deg", true}) *
                std::numbers::pi / 180.0;
@@ -138,6 +138,22 @@ Output run_kind(const ManeuverArgs& a, const ManeuverFlags& f, const Model& mode
     fail_unless(r.usable(), r.brief_report());
     o.json = spiral_json(r);
     o.csv = spiral_csv(r);
+  } else if (k == "reverse-spiral") {
+    // Commanded r over half the yaw rates the spiral reaches at ±A (21 values): at larger r the
+    // rate-limited rudder under the sampled controller does not settle to 1e-4 U/L.
+    const double rudder = f.rudder.value_or(std::min(20.0 * std::numbers::pi / 180.0, limit));
+    const SpiralResult sp = spiral(model, u, rudder, false, 0.0, f.options);
+    fail_unless(sp.usable(), sp.brief_report());
+    const double r_max =
+        0.5 * std::min(std::abs(sp.continuation.front().r), std::abs(sp.continuation.back().r));
+    std::vector<double> r_cmd;
+    for (int i = 0; i <= 20; ++i) r_cmd.push_back(r_max * (1.0 - i / 10.0));
+    const ReverseSpiralResult r = reverse_spiral(model, u, r_cmd, f.options);
+    fail_unless(r.usable(), r.brief_report());
+    o.json = reverse_spiral_json(r);
+    SpiralResult as_spiral;
+    as_spiral.simulated = r.points;
+    o.csv = spiral_csv(as_spiral);
   } else if (k == "pull-out") {
     const double rudder = f.rudder.value_or(std::min(35.0 * std::numbers::pi / 180.0, limit));
     const PullOutResult r = pull_out(model, u, rudder, f.options);

@@ -6,6 +6,7 @@
 
 #include "maneuver_common.h"
 #include "shipstab/analysis/maneuver.h"
+#include "shipstab/analysis/nomoto.h"
 
 namespace shipstab::analysis {
 
@@ -135,6 +136,87 @@ std::string SpiralResult::brief_report() const {
   if (!usable()) return fmt::format("{}: {}", to_string(status), message);
   return fmt::format("spiral: {} continuation points, loop width {}", continuation.size(),
                      loop_width ? fmt::format("{:.4g} deg", deg(*loop_width)) : "none");
+}
+
+// ---- Reverse spiral ------------------------------------------------------------------------
+
+namespace {
+
+// One commanded r: the PI law in zero-order-hold periods until settled (or the time limit).
+SpiralPoint hold_rate(PhaseRunner& run, double r_cmd, double kp, double ti, double dt,
+                      double& integral) {
+  const double limit = 0.25 * run.options.max_duration * run.time_scale;
+  const double r_tol = 1e-4 / run.time_scale;
+  const double max_angle = run.model.rudder()->max_angle;
+  const long periods = std::max(20L, std::lround(limit / dt));
+  std::vector<double> deltas, errors;
+  for (long k = 0; k < periods; ++k) {
+    const double e = r_cmd - run.state.nu(2);
+    integral = std::clamp(integral + kp / ti * e * dt, -max_angle, max_angle);
+    const double cmd = std::clamp(integral + kp * e, -max_angle, max_angle);
+    if (!run.phase(cmd, {}, dt)) return SpiralPoint{cmd, r_cmd, run.state.nu(0), false, false};
+    deltas.push_back(run.state.delta);
+    errors.push_back(std::abs(r_cmd - run.state.nu(2)));
+    // Settled: the last tenth (at least 20 periods) within tolerance.
+    const std::size_t n = std::max<std::size_t>(20, deltas.size() / 10);
+    if (deltas.size() >= 2 * n && std::all_of(errors.end() - static_cast<long>(n), errors.end(),
+                                              [&](double x) { return x <= r_tol; })) {
+      double mean = 0.0;
+      for (auto it = deltas.end() - static_cast<long>(n); it != deltas.end(); ++it) mean += *it;
+      return SpiralPoint{mean / static_cast<double>(n), r_cmd, run.state.nu(0), true, true};
+    }
+  }
+  return SpiralPoint{run.state.delta, r_cmd, run.state.nu(0), true, false};
+}
+
+}  // namespace
+
+ReverseSpiralResult reverse_spiral(const Model& model_in, double u,
+                                   const std::vector<double>& r_commands,
+                                   const ManeuverOptions& options) {
+  detail::check_options(options);
+  detail::check_rudder(model_in, 0.0, "reverse spiral");
+  for (const double r : r_commands) require_finite(r, "reverse spiral commanded r");
+  const auto model = detail::at_speed(model_in, u);
+  ReverseSpiralResult out;
+  out.start = detail::straight_start(*model, u);
+  if (!out.start.ok) {
+    out.status = ManeuverStatus::kTrimFailed;
+    out.message = out.start.message;
+    return out;
+  }
+  const NomotoResult lin = nomoto(*model, u);
+  if (!std::isfinite(lin.K) || lin.K == 0.0) {
+    out.status = ManeuverStatus::kTrimFailed;
+    out.message = fmt::format("reverse spiral: no linear Nomoto gain K ({})", lin.status);
+    return out;
+  }
+  PhaseRunner run(*model, out.start, options);
+  run.record = false;
+  out.controller_period = 0.1 * run.time_scale;
+  out.gain = 4.0 / std::abs(lin.K);
+  double integral = out.start.delta0;
+  for (const double r : r_commands) {
+    const SpiralPoint p =
+        hold_rate(run, r, out.gain, 4.0 * run.time_scale, out.controller_period, integral);
+    out.points.push_back(p);
+    if (!run.last.ok()) {
+      out.status = ManeuverStatus::kSimulationFailed;
+      out.message = run.failure();
+      return out;
+    }
+    if (!p.settled && out.status == ManeuverStatus::kOk) {
+      out.status = ManeuverStatus::kNotSteady;
+      out.message =
+          fmt::format("reverse spiral: the rate controller does not settle at r = {:.6g} rad/s", r);
+    }
+  }
+  return out;
+}
+
+std::string ReverseSpiralResult::brief_report() const {
+  if (!usable()) return fmt::format("{}: {}", to_string(status), message);
+  return fmt::format("reverse spiral: {} points", points.size());
 }
 
 // ---- Crash stop ------------------------------------------------------------------------------

@@ -308,6 +308,45 @@ TEST(Spiral, SimulatedPointsLieOnTheContinuationBranch) {
   EXPECT_EQ(*s.simulated_loop_width, 0.0);
 }
 
+// The reverse spiral's settled (δ, r) are equilibria: on the continuation branch, including its
+// unstable middle part inside the loop (KVLCC2 L7: loop width 0.42°).
+TEST(ReverseSpiral, PointsLieOnTheBranchIncludingTheUnstableMiddle) {
+  const auto m = load("kvlcc2_l7.toml");
+  const double u = m->get("design_speed");
+  const SpiralResult s = spiral(*m, u, 10 * kDeg, false, 0.0);
+  ASSERT_TRUE(s.usable()) << s.brief_report();
+  ASSERT_TRUE(s.loop_width.has_value());
+  // Commanded r: a few inside the unstable part of the branch, one on each stable side.
+  double r_lo = 1e9, r_hi = -1e9;
+  for (const SpiralPoint& p : s.continuation)
+    if (!p.stable) {
+      r_lo = std::min(r_lo, p.r);
+      r_hi = std::max(r_hi, p.r);
+    }
+  ASSERT_LT(r_lo, r_hi);
+  const double r_side = std::abs(s.continuation.back().r) / 2;
+  const std::vector<double> r_cmd{r_side, 0.75 * r_hi + 0.25 * r_lo, 0.5 * (r_lo + r_hi),
+                                  0.25 * r_hi + 0.75 * r_lo, -r_side};
+  const ReverseSpiralResult rs = reverse_spiral(*m, u, r_cmd);
+  ASSERT_TRUE(rs.usable()) << rs.brief_report();
+  ASSERT_EQ(rs.points.size(), r_cmd.size());
+  for (const SpiralPoint& p : rs.points) {
+    // The branch point with the nearest r (the branch is a function δ(r)): same δ.
+    double best = 1e9, delta = 0.0;
+    for (std::size_t k = 1; k < s.continuation.size(); ++k) {
+      const SpiralPoint &a = s.continuation[k - 1], &b = s.continuation[k];
+      if ((a.r - p.r) * (b.r - p.r) > 0.0) continue;
+      const double w = (p.r - a.r) / (b.r - a.r);
+      if (std::abs(w - 0.5) < best) {
+        best = std::abs(w - 0.5);
+        delta = a.delta + w * (b.delta - a.delta);
+      }
+    }
+    ASSERT_LT(best, 1.0) << p.r;
+    EXPECT_NEAR(p.delta, delta, 0.02 * kDeg) << "r = " << p.r;
+  }
+}
+
 // ---- Stopping, IMO ---------------------------------------------------------------------------
 
 TEST(Stopping, RefusedWithoutAsternPropellerData) {

@@ -76,7 +76,8 @@ TEST_F(ManeuverCli, ZigzagOvershootsAndText) {
 }
 
 TEST_F(ManeuverCli, EveryKindRunsOnTheMariner) {
-  for (const std::string kind : {"initial-turning", "spiral", "pull-out", "identify-kt"}) {
+  for (const std::string kind :
+       {"initial-turning", "spiral", "reverse-spiral", "pull-out", "identify-kt"}) {
     const auto r = run("maneuver " + kind + " " + kMariner + " --json");
     ASSERT_EQ(r.code, 0) << kind << ": " << r.err;
     EXPECT_EQ(json::parse(r.out)["status"], "ok") << kind;

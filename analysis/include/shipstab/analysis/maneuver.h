@@ -6,6 +6,7 @@
 //   zigzag           ±A switched where the heading change reaches ±H; overshoots at r = 0;
 //   initial turning  the track reach when the heading has changed 10° under 10° rudder;
 //   pull-out         rudder back to δ0 after a steady turn: the residual yaw rate;
+//   reverse spiral   steady δ for commanded r by a sampled PI rate controller (Bech);
 //   spiral           r(δ) by continuation of the trim in δ (branch.h) and by simulation
 //                    (rudder steps held until steady, both directions);
 //   stopping         crash stop (full astern command) until the surge speed is zero;
@@ -184,6 +185,28 @@ struct SpiralResult {
 /// Dieudonné spiral by simulation in steps of `step` [rad]).
 SpiralResult spiral(const Model& model, double u, double rudder, bool simulate, double step,
                     const ManeuverOptions& options = {});
+
+struct ReverseSpiralResult {
+  ManeuverStatus status{ManeuverStatus::kOk};
+  std::string message{};
+  ManeuverStart start{};
+  /// Per commanded r (in the order given): the settled mean rudder angle `delta`, the commanded
+  /// r, the surge speed; `settled`: the controller held r (see reverse_spiral).
+  std::vector<SpiralPoint> points{};
+  double controller_period{0.0};  ///< [s]
+  double gain{0.0};               ///< proportional gain k_p [s]
+  bool usable() const { return status == ManeuverStatus::kOk; }
+  std::string brief_report() const;
+};
+
+/// Bech's reverse spiral: for each commanded r in `r_commands` [rad/s] a sampled PI rate
+/// controller, δ_cmd = δ_i + k_p (r_c − r), δ_i += (k_p / T_i) (r_c − r) Δt, period Δt = L/(10U),
+/// k_p = 4 / |K| (K: the linear Nomoto gain at the straight trim), T_i = 4 L/U, holds r; the mean
+/// δ over the last tenth of the run once |r − r_c| ≤ 1e-4 U/L is recorded. It traces the
+/// unstable middle branch of the spiral that the direct spiral jumps over.
+ReverseSpiralResult reverse_spiral(const Model& model, double u,
+                                   const std::vector<double>& r_commands,
+                                   const ManeuverOptions& options = {});
 
 struct StoppingResult {
   ManeuverStatus status{ManeuverStatus::kOk};
