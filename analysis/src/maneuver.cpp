@@ -159,11 +159,10 @@ SimulationEvent heading_event(double side, double change, bool terminal) {
       terminal};
 }
 
-double track_length(const std::vector<Sample>& samples, const Vec3& end) {
+double track_length(const std::vector<Sample>& samples) {
   double s = 0.0;
   for (std::size_t k = 1; k < samples.size(); ++k)
     s += std::hypot(samples[k].p(0) - samples[k - 1].p(0), samples[k].p(1) - samples[k - 1].p(1));
-  if (!samples.empty()) s += std::hypot(end(0) - samples.back().p(0), end(1) - samples.back().p(1));
   return s;
 }
 
@@ -229,12 +228,7 @@ TurningResult turning(const Model& model_in, double u, double rudder,
   TurningResult out;
   out.rudder = rudder;
   out.side = rudder >= 0.0 ? 1 : -1;
-  out.start = detail::straight_start(*model, u);
-  if (!out.start.ok) {
-    out.status = ManeuverStatus::kTrimFailed;
-    out.message = out.start.message;
-    return out;
-  }
+  if (!detail::start_or_fail(*model, u, out)) return out;
   PhaseRunner run(*model, out.start, options);
   run_turn(run, rudder, out);
   out.trajectory = std::move(run.trajectory);
@@ -269,12 +263,7 @@ ZigzagResult zigzag(const Model& model_in, double u, double rudder, double headi
   out.rudder = rudder;
   out.heading_change = heading_change;
   out.first_side = first_side;
-  out.start = detail::straight_start(*model, u);
-  if (!out.start.ok) {
-    out.status = ManeuverStatus::kTrimFailed;
-    out.message = out.start.message;
-    return out;
-  }
+  if (!detail::start_or_fail(*model, u, out)) return out;
   PhaseRunner run(*model, out.start, options);
   const double limit = options.max_duration * run.time_scale;
   double side = first_side;
@@ -344,26 +333,14 @@ InitialTurningResult initial_turning(const Model& model_in, double u, int side,
   const auto model = detail::at_speed(model_in, u);
   InitialTurningResult out;
   out.side = side;
-  out.start = detail::straight_start(*model, u);
-  if (!out.start.ok) {
-    out.status = ManeuverStatus::kTrimFailed;
-    out.message = out.start.message;
-    return out;
-  }
+  if (!detail::start_or_fail(*model, u, out)) return out;
   PhaseRunner run(*model, out.start, options);
-  if (!run.phase(side * ten, {detail::heading_event(side, ten, true)},
-                 options.max_duration * run.time_scale)) {
-    out.status = ManeuverStatus::kSimulationFailed;
-    out.message = run.failure();
-  } else if (!run.last.stopped_by_event) {
-    out.status = ManeuverStatus::kNotReached;
-    out.message = fmt::format("initial turning: the heading does not change 10 deg in {:.6g} s",
-                              run.last.final_time);
-  } else {
+  const bool ok = run.phase(side * ten, {detail::heading_event(side, ten, true)},
+                            options.max_duration * run.time_scale);
+  if (detail::reached_event(run, ok, out, "initial turning: the heading does not change 10 deg")) {
     out.time = run.state.t;
     out.advance = run.along_across(run.state.p)(0);
-    std::vector<Sample> before(run.trajectory.begin(), run.trajectory.end() - 1);
-    out.track_reach = detail::track_length(before, run.state.p);
+    out.track_reach = detail::track_length(run.trajectory);
   }
   out.trajectory = std::move(run.trajectory);
   return out;

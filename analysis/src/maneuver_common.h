@@ -19,8 +19,8 @@ void check_options(const ManeuverOptions& options);
 ManeuverStart straight_start(const Model& model, double u);
 /// side ψ − change crossing upward.
 SimulationEvent heading_event(double side, double change, bool terminal);
-/// Chord length of the samples' track, continued to `end` [m].
-double track_length(const std::vector<Sample>& samples, const Vec3& end);
+/// Chord length of the samples' track [m].
+double track_length(const std::vector<Sample>& samples);
 double deg(double rad);
 
 /// Chains simulations: each phase starts from the end state of the previous one (the
@@ -54,5 +54,30 @@ struct PhaseRunner {
   std::vector<Sample> trajectory{};
   long steps{0};
 };
+
+/// Sets out.start to the straight run at u; on failure kTrimFailed with its message and false.
+template <class Result>
+bool start_or_fail(const Model& model, double u, Result& out) {
+  out.start = straight_start(model, u);
+  if (out.start.ok) return true;
+  out.status = ManeuverStatus::kTrimFailed;
+  out.message = out.start.message;
+  return false;
+}
+
+/// After a phase that should end at a terminal event: kSimulationFailed (ok false) or
+/// kNotReached with "<what> in T s"; true when the event ended it.
+template <class Result>
+bool reached_event(const PhaseRunner& run, bool ok, Result& out, std::string_view what) {
+  if (!ok) {
+    out.status = ManeuverStatus::kSimulationFailed;
+    out.message = run.failure();
+    return false;
+  }
+  if (run.last.stopped_by_event) return true;
+  out.status = ManeuverStatus::kNotReached;
+  out.message = std::string(what) + " in " + std::to_string(run.last.final_time) + " s";
+  return false;
+}
 
 }  // namespace shipstab::analysis::detail

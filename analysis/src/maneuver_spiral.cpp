@@ -98,12 +98,7 @@ SpiralResult spiral(const Model& model_in, double u, double rudder, bool simulat
     throw InvalidInput(fmt::format("spiral: the step must be in (0, rudder], got {}", step));
   const auto model = detail::at_speed(model_in, u);
   SpiralResult out;
-  out.start = detail::straight_start(*model, u);
-  if (!out.start.ok) {
-    out.status = ManeuverStatus::kTrimFailed;
-    out.message = out.start.message;
-    return out;
-  }
+  if (!detail::start_or_fail(*model, u, out)) return out;
   BranchOptions bo;
   bo.mode = BranchMode::kFixedSpeed;
   bo.u = u;
@@ -179,12 +174,7 @@ ReverseSpiralResult reverse_spiral(const Model& model_in, double u,
   for (const double r : r_commands) require_finite(r, "reverse spiral commanded r");
   const auto model = detail::at_speed(model_in, u);
   ReverseSpiralResult out;
-  out.start = detail::straight_start(*model, u);
-  if (!out.start.ok) {
-    out.status = ManeuverStatus::kTrimFailed;
-    out.message = out.start.message;
-    return out;
-  }
+  if (!detail::start_or_fail(*model, u, out)) return out;
   const NomotoResult lin = nomoto(*model, u);
   if (!std::isfinite(lin.K) || lin.K == 0.0) {
     out.status = ManeuverStatus::kTrimFailed;
@@ -235,30 +225,18 @@ StoppingResult stopping(const Model& model_in, double u, const ManeuverOptions& 
   detail::check_rudder(model_in, 0.0, "stopping");
   const auto model = detail::at_speed(model_in, u);
   StoppingResult out;
-  out.start = detail::straight_start(*model, u);
-  if (!out.start.ok) {
-    out.status = ManeuverStatus::kTrimFailed;
-    out.message = out.start.message;
-    return out;
-  }
+  if (!detail::start_or_fail(*model, u, out)) return out;
   PhaseRunner run(*model, out.start, options);
   run.n_cmd = prop->min_n;
   const SimulationEvent stopped{[](double, const Vec3&, const Vec3& nu) { return nu(0); }, -1,
                                 true};
-  if (!run.phase(out.start.delta0, {stopped}, options.max_duration * run.time_scale)) {
-    out.status = ManeuverStatus::kSimulationFailed;
-    out.message = run.failure();
-  } else if (!run.last.stopped_by_event) {
-    out.status = ManeuverStatus::kNotReached;
-    out.message =
-        fmt::format("stopping: the surge speed does not reach 0 in {:.6g} s", run.last.final_time);
-  } else {
+  const bool ok = run.phase(out.start.delta0, {stopped}, options.max_duration * run.time_scale);
+  if (detail::reached_event(run, ok, out, "stopping: the surge speed does not reach 0")) {
     out.time = run.state.t;
     const Vec3 a = run.along_across(run.state.p);
     out.head_reach = a(0);
     out.lateral_deviation = a(1);
-    std::vector<Sample> before(run.trajectory.begin(), run.trajectory.end() - 1);
-    out.track_reach = detail::track_length(before, run.state.p);
+    out.track_reach = detail::track_length(run.trajectory);
   }
   out.trajectory = std::move(run.trajectory);
   return out;
