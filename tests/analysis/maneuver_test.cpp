@@ -211,6 +211,21 @@ TEST(Zigzag, SwitchesAtTheHeadingAndOvershootsAreTheExtremes) {
 
 // The closed-form step response of T ṙ + r = K (δ − δ_b) from r = 0, with a rudder that
 // switches sign every 40 s: the fit recovers K, T, δ_b.
+// A directionally unstable ship (KVLCC2 L7: spiral loop 0.42° wide) under a zig-zag whose rudder
+// swing (±0.1°) lies inside the loop: after the reversal it stays in its turn. A status, never
+// an overshoot.
+TEST(Zigzag, ARudderSwingInsideTheSpiralLoopNeverChecks) {
+  const auto m = load("kvlcc2_l7.toml");
+  const double u = m->get("design_speed");
+  const SpiralResult s = spiral(*m, u, 5 * kDeg, false, 0.0);
+  ASSERT_TRUE(s.usable() && s.loop_width);
+  ASSERT_GT(*s.loop_width, 2 * 0.1 * kDeg);
+  const ZigzagResult z = zigzag(*m, u, 0.1 * kDeg, 5 * kDeg, -1);
+  EXPECT_EQ(z.status, ManeuverStatus::kNeverChecks) << z.brief_report();
+  EXPECT_TRUE(z.overshoots.empty());
+  EXPECT_NE(z.message.find("never checked"), std::string::npos) << z.message;
+}
+
 TEST(IdentifyKt, FitRecoversAFirstOrderSystem) {
   const double K = 0.08, T = 25.0, bias = 0.02;
   std::vector<Sample> samples;

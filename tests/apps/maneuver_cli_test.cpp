@@ -105,6 +105,10 @@ TEST_F(ManeuverCli, BadInputIsOneLineWithTheRightExitCode) {
       // δ0 = −1.1°: an ordered −0.01° still turns the Mariner to starboard, never to port.
       {"maneuver turning " + kMariner + " --rudder-deg 0.01 --side port", 1, "not reached"},
       {"imo --vessel '" + kVessels + "idealized_ship.toml' --u 3", 1, "no rudder"},
+      // KVLCC2 L7: spiral loop 0.42° wide, a ±0.1° zig-zag stays in its turn.
+      {"maneuver zigzag --vessel '" + kVessels +
+           "kvlcc2_l7.toml' --rudder-deg 0.1 --heading-deg 5 --first port",
+       1, "never checked"},
   };
   for (const Case& c : cases) {
     const auto r = run(c.args);
