@@ -412,13 +412,25 @@ TEST(Imo, MarinerCriteriaRowsAreTheTrialsNumbers) {
   EXPECT_EQ(r.pass, all);
 }
 
-TEST(Imo, ModelScaleUsesTheFullScaleLengthOverSpeed) {
+// The 7 m model and the full-scale KVLCC2 are Froude-similar files: the same full-scale L/V and
+// the same criteria in ship lengths and degrees.
+TEST(Imo, ModelScaleUsesTheFullScaleLengthOverSpeedAndFroudeScalingHolds) {
   const auto m = load("kvlcc2_l7.toml");
+  const auto full = load("kvlcc2.toml");
   const double scale = m->get("scale");
   const ImoResult r = imo(*m, m->get("design_speed"));
+  const ImoResult f = imo(*full, full->get("design_speed"));
   ASSERT_TRUE(r.usable()) << r.brief_report();
+  ASSERT_TRUE(f.usable()) << f.brief_report();
   EXPECT_NEAR(r.length_over_speed, m->length() / r.speed / std::sqrt(scale), 1e-9);
+  EXPECT_NEAR(r.length_over_speed, f.length_over_speed, 1e-3 * f.length_over_speed);
   EXPECT_FALSE(r.stopping_note.empty());
+  ASSERT_EQ(r.criteria.size(), f.criteria.size());
+  for (std::size_t k = 0; k < r.criteria.size(); ++k) {
+    EXPECT_EQ(r.criteria[k].name, f.criteria[k].name);
+    EXPECT_NEAR(r.criteria[k].value, f.criteria[k].value, 1e-3 * std::abs(f.criteria[k].value))
+        << r.criteria[k].name << " " << r.criteria[k].side;
+  }
 }
 
 }  // namespace
