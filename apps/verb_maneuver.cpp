@@ -1,7 +1,7 @@
 // `shipstab maneuver KIND`: the standard maneuvers of analysis/maneuver.h on any model with a
 // rudder, from a trimmed straight run at --u (default: the model's design_speed).
-//   turning          --rudder-deg A [--side starboard|port]
-//   zigzag           --rudder-deg A --heading-deg H [--first starboard|port]
+//   turning          --rudder-deg A [--side starboard|port] [--protocol imo|mss]
+//   zigzag           --rudder-deg A --heading-deg H [--first starboard|port] [--protocol imo|mss]
 //   initial-turning  [--side starboard|port]
 //   spiral           [--rudder-deg A (20)] [--simulate [--step-deg S (1)]]
 //   pull-out         [--rudder-deg A (35 or the limit)] [--side: the trajectory written]
@@ -33,6 +33,7 @@ struct ManeuverArgs {
   VesselOptions vessel{};
   OutputOptions output{};
   std::string u{}, rudder_deg{}, heading_deg{}, side{}, first{}, step_deg{}, tolerance{};
+  std::string protocol{};
   bool simulate{false};
 };
 
@@ -88,6 +89,12 @@ ManeuverFlags validate(const ManeuverArgs& a) {
   if (!a.step_deg.empty())
     f.step = parse_quantity(a.step_deg, "--step-deg", Bounds{0.0, 90.0, "deg", true}) *
              std::numbers::pi / 180.0;
+  only_for(!a.protocol.empty(), "--protocol", k == "turning" || k == "zigzag",
+           "turning and zigzag");
+  if (a.protocol == "mss")
+    f.options.protocol = analysis::ManeuverProtocol::kMss;
+  else if (!a.protocol.empty() && a.protocol != "imo")
+    throw UsageError(fmt::format("--protocol '{}': expected imo or mss", a.protocol));
   if (!a.tolerance.empty())
     f.options.tolerance = parse_quantity(a.tolerance, "--tolerance", Bounds{0.0, 1e-3, "", true});
   std::string why;
@@ -226,6 +233,9 @@ void register_maneuver(CLI::App& app) {
   verb->add_flag("--simulate", a->simulate, "Spiral: also by simulation (slow)");
   verb->add_option("--step-deg", a->step_deg, "Spiral --simulate: rudder step [deg] (1)");
   verb->add_option("--tolerance", a->tolerance, "Integrator tolerance (1e-9)");
+  verb->add_option("--protocol", a->protocol,
+                   "turning, zigzag: imo (default: trimmed start, rudder at t = 0) or mss (MSS "
+                   "turncircle.m / zigzag.m: untrimmed, Euler h = 0.1 s, rudder at 100 s / 10 s)");
   verb->callback([a] { run(*a); });
 }
 

@@ -88,6 +88,18 @@ ManeuverStart straight_start(const Model& model, double u) {
   return s;
 }
 
+ManeuverStart mss_start(const Model& model, double u) {
+  ManeuverStart s;
+  s.ok = true;
+  s.length = model.length();
+  s.nu = Vec3(u, 0.0, 0.0);
+  s.input = model.default_input();
+  s.delta0 = 0.0;
+  if (const auto i = model.find_input("n")) s.n0 = s.input(*i);
+  s.speed = u;
+  return s;
+}
+
 PhaseRunner::PhaseRunner(const Model& m, ManeuverStart s, const ManeuverOptions& o)
     : model(m), start(std::move(s)), options(o) {
   time_scale = start.length / start.speed;
@@ -116,6 +128,11 @@ bool PhaseRunner::phase(double rudder_cmd, std::vector<SimulationEvent> events, 
   so.dt = 0.01 * time_scale;
   so.abs_tol = options.tolerance;
   so.rel_tol = options.tolerance;
+  if (options.protocol == ManeuverProtocol::kMss) {  // MSS: Euler, h = 0.1 s, every step out
+    so.integrator = Integrator::kEuler;
+    so.dt = 0.1;
+    so.output_interval = std::min(0.1, duration);
+  }
   last = simulate(model, in, so);
   steps += last.steps;
   if (!last.samples.empty()) {
@@ -218,6 +235,49 @@ void run_turn(PhaseRunner& run, double rudder, TurningResult& out) {
   out.speed_loss = 1.0 - u_end / run.start.speed;
 }
 
+// MSS's turncircle.m: 99.5 s straight with δ = 0, then the rudder; measured at the absolute
+// heading |ψ| = 89.5° / 179.5°, transfer from the origin, advance from x at 99.9 s.
+void run_turn_mss(PhaseRunner& run, double rudder, TurningResult& out) {
+  const double side = rudder >= 0.0 ? 1.0 : -1.0;
+  const double execute = 99.5, pi = std::numbers::pi;
+  const SimulationEvent x_execute{[](double t, const Vec3&, const Vec3&) { return t - 0.4; }, +1};
+  if (!run.phase(0.0, {}, execute) ||
+      !run.phase(
+          rudder,
+          {x_execute, detail::heading_event(side, 89.5 * pi / 180, false),
+           detail::heading_event(side, 179.5 * pi / 180, false),
+           detail::heading_event(side, 2 * pi, false), detail::heading_event(side, 4 * pi, true)},
+          run.options.max_duration * run.time_scale)) {
+    out.status = ManeuverStatus::kSimulationFailed;
+    out.message = run.failure();
+    return;
+  }
+  std::optional<TrackPoint> at_execute;
+  for (const EventHit& h : run.last.events) {
+    auto& slot = h.event == 0   ? at_execute
+                 : h.event == 1 ? out.at_90
+                 : h.event == 2 ? out.at_180
+                                : out.at_360;
+    if (h.event < 4 && !slot) slot = run.point(h);
+  }
+  if (!run.last.stopped_by_event || !at_execute) {
+    out.status = ManeuverStatus::kNotReached;
+    out.message =
+        fmt::format("turning (MSS protocol): 720 deg not reached in {:.6g} s", run.last.final_time);
+    return;
+  }
+  out.end = run.now();
+  out.advance = std::abs(out.at_90->p(0) - at_execute->p(0));
+  out.transfer = std::abs(out.at_90->p(1));
+  out.tactical_diameter = std::abs(out.at_180->p(1));
+  out.time_90 = out.at_90->t - execute;
+  out.time_180 = out.at_180->t - execute;
+  const double u_end = std::hypot(out.end->nu(0), out.end->nu(1));
+  out.steady_diameter = 2.0 * u_end / std::abs(out.end->nu(2));
+  out.steady_change = std::abs(out.end->nu(2) - out.at_360->nu(2)) / std::abs(out.end->nu(2));
+  out.speed_loss = 1.0 - u_end / run.start.speed;
+}
+
 }  // namespace
 
 TurningResult turning(const Model& model_in, double u, double rudder,
@@ -228,6 +288,14 @@ TurningResult turning(const Model& model_in, double u, double rudder,
   TurningResult out;
   out.rudder = rudder;
   out.side = rudder >= 0.0 ? 1 : -1;
+  if (options.protocol == ManeuverProtocol::kMss) {
+    out.start = detail::mss_start(*model, u);
+    PhaseRunner run(*model, out.start, options);
+    run_turn_mss(run, rudder, out);
+    out.trajectory = std::move(run.trajectory);
+    out.steps = run.steps;
+    return out;
+  }
   if (!detail::start_or_fail(*model, u, out)) return out;
   PhaseRunner run(*model, out.start, options);
   run_turn(run, rudder, out);
@@ -263,9 +331,20 @@ ZigzagResult zigzag(const Model& model_in, double u, double rudder, double headi
   out.rudder = rudder;
   out.heading_change = heading_change;
   out.first_side = first_side;
-  if (!detail::start_or_fail(*model, u, out)) return out;
+  const bool mss = options.protocol == ManeuverProtocol::kMss;
+  if (mss)
+    out.start = detail::mss_start(*model, u);
+  else if (!detail::start_or_fail(*model, u, out))
+    return out;
   PhaseRunner run(*model, out.start, options);
   const double limit = options.max_duration * run.time_scale;
+  // MSS's zigzag.m: δ = 0 until round(t) = 10 s.
+  const double execute = mss ? 9.5 : 0.0;
+  if (mss && !run.phase(0.0, {}, execute)) {
+    out.status = ManeuverStatus::kSimulationFailed;
+    out.message = run.failure();
+    return out;
+  }
   double side = first_side;
   // Leg 0: to the first switch; legs 1, 2: overshoot then the next switch; leg 3: overshoot.
   for (int leg = 0; leg < 4; ++leg) {
@@ -305,7 +384,7 @@ ZigzagResult zigzag(const Model& model_in, double u, double rudder, double headi
     side = -side;
   }
   if (out.status == ManeuverStatus::kOk) {
-    out.initial_turning_time = out.switches[0].t;
+    out.initial_turning_time = out.switches[0].t - execute;
     out.time_to_check_yaw = out.overshoot_at[0].t - out.switches[0].t;
     out.period = out.switches[2].t - out.switches[0].t;
   }

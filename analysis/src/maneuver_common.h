@@ -17,6 +17,8 @@ std::unique_ptr<Model> at_speed(const Model& model, double u);
 void check_rudder(const Model& model, double rudder, std::string_view what);
 void check_options(const ManeuverOptions& options);
 ManeuverStart straight_start(const Model& model, double u);
+/// MSS's start: ν = (u, 0, 0), the default inputs (δ = 0), untrimmed.
+ManeuverStart mss_start(const Model& model, double u);
 /// side ψ − change crossing upward.
 SimulationEvent heading_event(double side, double change, bool terminal);
 /// Chord length of the samples' track [m].

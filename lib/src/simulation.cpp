@@ -55,7 +55,15 @@ void ForceSchedule::validate() const {
 }
 
 std::string_view to_string(Integrator integrator) {
-  return integrator == Integrator::kRk4 ? "rk4" : "adaptive";
+  switch (integrator) {
+    case Integrator::kRk4:
+      return "rk4";
+    case Integrator::kAdaptive:
+      return "adaptive";
+    case Integrator::kEuler:
+      return "euler";
+  }
+  return "unknown";
 }
 
 std::string_view to_string(SimulationStatus status) {
@@ -239,8 +247,9 @@ class Runner {
       double t_b = next_bound < bounds_.size() ? bounds_[next_bound] : o_.duration;
       t_b = std::min(t_b, traits_.begin_segment(t_a, x, t_b));
       const auto system = traits_.system(t_a);
-      const bool ok = o_.integrator == Integrator::kRk4 ? rk4_segment(system, x, t_a, t_b)
-                                                        : adaptive_segment(system, x, t_a, t_b);
+      const bool ok = o_.integrator != Integrator::kAdaptive
+                          ? fixed_segment(system, x, t_a, t_b)
+                          : adaptive_segment(system, x, t_a, t_b);
       if (!ok) return result_;
       if (result_.stopped_by_event) return result_;
       traits_.end_segment(t_b, x);
@@ -315,8 +324,20 @@ class Runner {
     }
   }
 
+  // One fixed step of the chosen method (RK4 or explicit Euler).
   template <class System>
-  bool rk4_segment(const System& system, State& x, double t_a, double t_b) {
+  void fixed_step(const System& system, State& x, double t, double h) const {
+    if (o_.integrator == Integrator::kEuler) {
+      State d{};
+      system(x, d, t);
+      for (std::size_t i = 0; i < x.size(); ++i) x[i] += h * d[i];
+    } else {
+      rk4_do_step(system, x, t, h);
+    }
+  }
+
+  template <class System>
+  bool fixed_segment(const System& system, State& x, double t_a, double t_b) {
     double t = t_a;
     emit_reached(t, x);
     // March between consecutive event times (outputs and the segment end) in equal steps no
@@ -331,7 +352,7 @@ class Runner {
                       fmt::format("more than {} steps at t = {} s", o_.max_steps, t), t);
         const State x_old = x;
         const double t_old = t;
-        rk4_do_step(system, x, t, h);
+        fixed_step(system, x, t, h);
         ++result_.steps;
         t = (k + 1 == n) ? t_event : t + h;
         if (!finite(x))
@@ -340,7 +361,7 @@ class Runner {
         const auto state_at = [&](double s) {
           if (s >= t) return x;
           State y = x_old;
-          if (s > t_old) rk4_do_step(system, y, t_old, s - t_old);
+          if (s > t_old) fixed_step(system, y, t_old, s - t_old);
           return y;
         };
         if (check_events(t_old, t, x, state_at)) return true;

@@ -183,6 +183,26 @@ TEST(Turning, AShipThatTurnsTooLittleNeverReachesTheHeading) {
   EXPECT_TRUE(z.overshoots.empty());
 }
 
+// MSS's turncircle.m / zigzag.m set-up (untrimmed start with the bias, Euler h = 0.1 s, rudder
+// after 100 s / 10 s, MSS's measurement): MSS prints advance 679 m, transfer 389 m, tactical
+// diameter 1027 m for the -35° (port) turn and 10°/10° overshoots 4.99°, 4.54°.
+TEST(MssProtocol, MarinerReproducesTurncircleAndZigzag) {
+  const auto m = load("mariner.toml");
+  ManeuverOptions o;
+  o.protocol = ManeuverProtocol::kMss;
+  const TurningResult t = turning(*m, mariner_u(), -35 * kDeg, o);
+  ASSERT_TRUE(t.usable()) << t.brief_report();
+  EXPECT_NEAR(t.advance, 679.0, 0.01 * 679.0);
+  EXPECT_NEAR(t.transfer, 389.0, 0.01 * 389.0);
+  EXPECT_NEAR(t.tactical_diameter, 1027.0, 0.01 * 1027.0);
+  const ZigzagResult z = zigzag(*m, mariner_u(), 10 * kDeg, 10 * kDeg, +1, o);
+  ASSERT_TRUE(z.usable()) << z.brief_report();
+  // zigzag.m reverses the rudder at the first Euler sample past ±H (up to h = 0.1 s late),
+  // shipstab at the located crossing: its overshoots are about 1 % smaller (4.945°, 4.493°).
+  EXPECT_NEAR(z.overshoots[0] / kDeg, 4.99, 0.015 * 4.99);
+  EXPECT_NEAR(z.overshoots[1] / kDeg, 4.54, 0.015 * 4.54);
+}
+
 // ---- Zig-zag ---------------------------------------------------------------------------------
 
 TEST(Zigzag, SwitchesAtTheHeadingAndOvershootsAreTheExtremes) {

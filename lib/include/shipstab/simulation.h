@@ -50,7 +50,9 @@ struct InputSchedule {
   void validate(std::string_view what) const;
 };
 
-enum class Integrator { kRk4, kAdaptive };
+/// kEuler: explicit Euler with step dt (for reproducing fixed-step references such as MSS's
+/// maneuvering scripts; not offered by `simulate`).
+enum class Integrator { kRk4, kAdaptive, kEuler };
 std::string_view to_string(Integrator integrator);
 
 /// Options with defaults; see `shipstab simulate --help`.

@@ -42,7 +42,15 @@ enum class ManeuverStatus {
 };
 std::string_view to_string(ManeuverStatus status);
 
+/// kImo: the set-up above. kMss: Fossen's MSS turncircle.m / zigzag.m (turning and zigzag only):
+/// untrimmed start ν = (u, 0, 0), δ = 0, explicit Euler h = 0.1 s, the rudder ordered where
+/// round(t) reaches 100 s (turning) / 10 s (zig-zag), i.e. at 99.5 s / 9.5 s; turning measured
+/// MSS's way: at |ψ| = 89.5° / 179.5° of the absolute heading (round(|ψ|) ≥ 90 / 180), transfer
+/// |y| from the origin, advance |x − x(99.9 s)|; the zig-zag switches on the absolute heading.
+enum class ManeuverProtocol { kImo, kMss };
+
 struct ManeuverOptions {
+  ManeuverProtocol protocol{ManeuverProtocol::kImo};
   /// Adaptive integrator tolerances (absolute and relative) [-], (0, 1e-3], default 1e-9.
   double tolerance{1e-9};
   /// Trajectory sample spacing in units of L/U [-], (0, 10], default 0.05.
