@@ -22,6 +22,7 @@
 #include "output.h"
 #include "shipstab/analysis/stability.h"
 #include "shipstab/kinematics.h"
+#include "shipstab/simulation.h"
 #include "shipstab/vessel.h"
 
 namespace shipstab::cli {
@@ -168,6 +169,10 @@ CLI::Option* add_choice_option(CLI::App& verb, const std::string& name, std::str
 void set_help_formatter(CLI::App& app);
 /// "shipstab 0.1.0 (git <revision>)": the version and the git revision of the build.
 std::string version_string();
+/// The trajectory CSV of `simulate` (t,x,y,psi,u,v,r first, DESIGN.md; then derived columns,
+/// delta_cmd,delta for a model with a rudder, n_cmd,n with a propeller), also every maneuver's.
+std::string trajectory_csv(const std::vector<Sample>& samples, const Current& current,
+                           const Model& model);
 
 // One function per verb registers its sub-command (apps/verb_<name>.cpp).
 void register_simulate(CLI::App& app);
@@ -184,5 +189,7 @@ void register_vessels(CLI::App& app);
 void register_trim(CLI::App& app);
 void register_uncertainty(CLI::App& app);
 void register_merge(CLI::App& app);
+void register_maneuver(CLI::App& app);
+void register_imo(CLI::App& app);
 
 }  // namespace shipstab::cli

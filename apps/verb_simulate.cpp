@@ -162,24 +162,6 @@ void trajectory_row(const Sample& s, const Current& current, const Model& model,
   if (model.propeller()) row.insert(row.end(), {s.n_cmd, s.n});
 }
 
-std::string trajectory_csv(const SimulationResult& result, const Current& current,
-                           const Model& model) {
-  std::string out;
-  for (const auto& c : trajectory_columns(model)) out += (out.empty() ? "" : ",") + c.name;
-  out += '\n';
-  out.reserve(out.size() + result.samples.size() * 200);
-  std::vector<std::optional<double>> row;
-  for (const Sample& s : result.samples) {
-    trajectory_row(s, current, model, row);
-    for (std::size_t i = 0; i < row.size(); ++i) {
-      if (i > 0) out += ',';
-      out += optional_num(row[i]);
-    }
-    out += '\n';
-  }
-  return out;
-}
-
 void write_trajectory_hdf5(const OutputTarget& target, const SimulationResult& result,
                            const Scenario& scenario, const Model& model,
                            const std::string& vessel_file) {
@@ -343,7 +325,7 @@ void run(const SimulateOptions& o) {
     write_stdout(o.output.json ? json_text(summary) : summary_text(summary));
     return;
   }
-  const std::string csv = trajectory_csv(result, scenario.input.current, *model);
+  const std::string csv = trajectory_csv(result.samples, scenario.input.current, *model);
   if (o.output.out.empty()) {
     write_stdout(csv);
     if (o.output.json) write_stderr(summary.dump() + "\n");  // one line: stderr
@@ -354,6 +336,25 @@ void run(const SimulateOptions& o) {
 }
 
 }  // namespace
+
+// The trajectory CSV (columns: trajectory_columns), also every maneuver's.
+std::string trajectory_csv(const std::vector<Sample>& samples, const Current& current,
+                           const Model& model) {
+  std::string out;
+  for (const auto& c : trajectory_columns(model)) out += (out.empty() ? "" : ",") + c.name;
+  out += '\n';
+  out.reserve(out.size() + samples.size() * 200);
+  std::vector<std::optional<double>> row;
+  for (const Sample& s : samples) {
+    trajectory_row(s, current, model, row);
+    for (std::size_t i = 0; i < row.size(); ++i) {
+      if (i > 0) out += ',';
+      out += optional_num(row[i]);
+    }
+    out += '\n';
+  }
+  return out;
+}
 
 void register_simulate(CLI::App& app) {
   auto opts = std::make_shared<SimulateOptions>();
