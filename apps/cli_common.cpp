@@ -451,4 +451,13 @@ void require_finite(double value, std::string_view what) {
     throw NumericalFailure(fmt::format("{} is not finite ({})", what, num(value)));
 }
 
+std::pair<long, long> parse_shard(const std::string& text, long max_n) {
+  const auto slash = text.find('/');
+  if (slash == std::string::npos)
+    throw UsageError(fmt::format("--shard '{}': expected K/N with 1 <= K <= N, e.g. 2/4", text));
+  const std::string_view t(text);
+  const long n = parse_count(t.substr(slash + 1), "--shard N", 1, max_n);
+  return {parse_count(t.substr(0, slash), "--shard K", 1, n), n};
+}
+
 }  // namespace shipstab::cli

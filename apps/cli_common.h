@@ -66,6 +66,8 @@ double parse_number(std::string_view text, std::string_view flag);
 double parse_quantity(std::string_view text, std::string_view flag, const Bounds& b);
 /// An integer count in [min, max] (integer-valued numbers such as 1e3 accepted).
 long parse_count(std::string_view text, std::string_view flag, long min, long max);
+/// `--shard K/N` with 1 <= K <= N <= max_n (UsageError naming the flag otherwise).
+std::pair<long, long> parse_shard(const std::string& text, long max_n);
 /// "a,b,c" with one bound per component.
 Vec3 parse_vec3(std::string_view text, std::string_view flag, const std::array<Bounds, 3>& b);
 inline constexpr std::array<Bounds, 3> kPoseBounds{bounds::kPosition, bounds::kPosition,

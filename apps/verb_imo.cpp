@@ -62,10 +62,13 @@ void run(const ImoArgs& a) {
 
 void register_imo(CLI::App& app) {
   auto a = std::make_shared<ImoArgs>();
-  auto* verb = app.add_subcommand(
-      "imo",
-      "IMO MSC.137(76) manoeuvrability criteria (turning, initial turning, zig-zags, stopping) "
-      "with value, limit and pass/fail; spiral loop and pull-out as supplementary checks");
+  auto* verb = app.add_subcommand("imo", "IMO MSC.137(76) manoeuvrability criteria: pass or fail");
+  verb->footer(
+      "Runs the trials of IMO MSC.137(76) (turning circles, initial turning, 10/10 and 20/20 "
+      "zig-zags, stopping where the model can) and prints each criterion with value, limit and "
+      "pass/fail per side; the spiral loop width and pull-out residual as the supplementary "
+      "checks of MSC/Circ.1053. Exit 0 whether the ship passes or not."
+      "\n\nExample:\n  shipstab imo --vessel data/vessels/kvlcc2_l7.toml --json");
   add_vessel_options(*verb, a->vessel);
   add_output_options(*verb, a->output);
   verb->add_option("--u", a->u, "Test speed [m/s] (default: the model's design_speed)");

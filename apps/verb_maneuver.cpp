@@ -215,9 +215,14 @@ void run(const ManeuverArgs& a) {
 void register_maneuver(CLI::App& app) {
   auto a = std::make_shared<ManeuverArgs>();
   auto* verb = app.add_subcommand(
-      "maneuver",
-      "IMO standard maneuvers from a trimmed straight run: turning, zigzag, initial-turning, "
-      "spiral, pull-out, stopping, identify-kt (any model with a rudder)");
+      "maneuver", "IMO standard maneuvers: turning circle, zig-zag, spiral, pull-out, stopping");
+  verb->footer(
+      "IMO standard maneuvers from a trimmed straight run at --u, on any model with a rudder: "
+      "turning, zigzag, initial-turning, spiral, reverse-spiral, pull-out, stopping, identify-kt. "
+      "Rudder angles are absolute (the ordered angle), as a magnitude with --side/--first. "
+      "Results on stdout (text or --json), the trajectory CSV to --out."
+      "\n\nExample:\n  shipstab maneuver turning --vessel data/vessels/mariner.toml --rudder-deg "
+      "35");
   verb->add_option("KIND", a->kind,
                    "turning|zigzag|initial-turning|spiral|pull-out|stopping|"
                    "identify-kt")

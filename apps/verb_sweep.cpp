@@ -31,18 +31,6 @@ struct SweepArgs {
   ProgressOptions progress{};
 };
 
-// "K/N" with 1 <= K <= N (any N a long holds: the shard bounds are computed without overflow).
-std::pair<long, long> parse_shard(const std::string& text) {
-  const auto slash = text.find('/');
-  const std::string_view t(text);
-  if (slash == std::string::npos)
-    throw UsageError(fmt::format("--shard '{}': expected K/N with 1 <= K <= N, e.g. 2/4", text));
-  constexpr long kMax = std::numeric_limits<long>::max();
-  const long n = parse_count(t.substr(slash + 1), "--shard N", 1, kMax);
-  const long k = parse_count(t.substr(0, slash), "--shard K", 1, n);
-  return {k, n};
-}
-
 // Every flag, first error first (UsageError naming it), before any work or output.
 analysis::SweepOptions validate(const SweepArgs& a, const Model& model) {
   analysis::SweepOptions o;
@@ -81,7 +69,7 @@ analysis::SweepOptions validate(const SweepArgs& a, const Model& model) {
     total *= ax.n;
     o.parameters.push_back(ax);
   }
-  const auto [k, n_shards] = parse_shard(a.shard);
+  const auto [k, n_shards] = parse_shard(a.shard, std::numeric_limits<long>::max());
   o.shard_index = k - 1;
   o.shard_count = n_shards;
   o.threads = static_cast<unsigned>(parse_count(a.threads, "--threads", 0, 1024));

@@ -11,6 +11,7 @@
 
 #include "cli_common.h"
 #include "model_options.h"
+#include "progress.h"
 #include "shipstab/analysis/uncertainty.h"
 
 namespace shipstab::cli {
@@ -29,17 +30,8 @@ struct UncertaintyArgs {
   std::string samples{}, seed{"1"}, threads{"0"}, shard{"1/1"}, at_speed{}, u_max{"20"};
   std::string bootstrap{"200"}, bins{"40"};
   bool sobol{false}, no_header{false};
+  ProgressOptions progress{};
 };
-
-// "K/N" with 1 <= K <= N, as `sweep --shard`.
-std::pair<long, long> parse_shard_flag(const std::string& text) {
-  const auto slash = text.find('/');
-  if (slash == std::string::npos)
-    throw UsageError(fmt::format("--shard '{}': expected K/N with 1 <= K <= N, e.g. 2/4", text));
-  const std::string_view t(text);
-  const long n = parse_count(t.substr(slash + 1), "--shard N", 1, kMaxSamples);
-  return {parse_count(t.substr(0, slash), "--shard K", 1, n), n};
-}
 
 an::VariedParameter parse_vary(const std::string& text, const Model& model) {
   const auto eq = text.find('=');
@@ -74,7 +66,7 @@ an::UncertaintyOptions validate(const UncertaintyArgs& a, const Model& model) {
   o.seed = static_cast<std::uint64_t>(
       parse_count(a.seed, "--seed", 0, std::numeric_limits<long>::max()));
   o.threads = static_cast<unsigned>(parse_count(a.threads, "--threads", 0, 1024));
-  const auto [shard_k, shard_n] = parse_shard_flag(a.shard);
+  const auto [shard_k, shard_n] = parse_shard(a.shard, kMaxSamples);
   o.shard_index = shard_k - 1;
   o.shard_count = shard_n;
   if (a.sobol && shard_n > 1)
@@ -239,13 +231,17 @@ void run_monte_carlo(const UncertaintyArgs& a, const Model& model,
   std::vector<std::string> keys;
   for (const auto& v : o.varied) keys.push_back(v.key);
   if (csv && !a.no_header) out->write(csv_header(keys));
-  an::SampleSink sink;
+  const long first = o.samples * o.shard_index / o.shard_count;
+  const long end = o.samples * (o.shard_index + 1) / o.shard_count;
+  Progress progress("uncertainty", static_cast<double>(end - first), "samples", a.progress);
   an::SampleFormatter formatter;
-  if (csv) {
-    sink = [&](const an::SampleChunk& c) { out->write(c.text); };
-    formatter = [k](an::SampleChunk& c) { append_csv(c, k, c.text); };
-  }
+  const an::SampleSink sink = [&](const an::SampleChunk& c) {
+    if (csv) out->write(c.text);
+    progress.advance(static_cast<double>(c.results.size()));
+  };
+  if (csv) formatter = [k](an::SampleChunk& c) { append_csv(c, k, c.text); };
   const an::UncertaintyRun run = an::run_uncertainty(model, o, sink, formatter);
+  progress.finish();
   if (!run.usable()) throw NumericalFailure("uncertainty: " + run.message);
   if (run.summary.valid() == 0 && run.summary.samples > 0)
     throw InvalidInput(fmt::format("uncertainty: every sample is invalid; first (sample {}): {}",
@@ -260,7 +256,9 @@ void run_monte_carlo(const UncertaintyArgs& a, const Model& model,
 
 void run_sobol(const UncertaintyArgs& a, const Model& model, const an::UncertaintyOptions& o) {
   const int bootstrap = static_cast<int>(parse_count(a.bootstrap, "--bootstrap", 0, 100'000));
+  Progress progress("uncertainty --sobol", 0.0, "", a.progress);  // elapsed time only
   const an::UncertaintySobol s = an::run_uncertainty_sobol(model, o, bootstrap);
+  progress.finish();
   Json j;
   j["model"] = {{"name", model.name()}, {"form", model.form()}};
   j["base_samples"] = s.result.n_base;
@@ -323,6 +321,7 @@ void register_uncertainty(CLI::App& app) {
   add_file_option(*verb, "--out", args->output.out,
                   "Per-sample CSV: index,<keys>,outcome,u_crit,max_real,nomoto_T1,nomoto_K");
   verb->add_flag("--json", args->output.json, "Summary as JSON");
+  add_progress_options(*verb, args->progress);
   verb->add_option("--vary", args->vary,
                    "KEY=DIST (repeatable): a key of the parameter table (or alias) and "
                    "normal:MEAN:SD, uniform:LO:HI, lognormal:MU:SIGMA (of log x) or "

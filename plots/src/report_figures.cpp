@@ -34,6 +34,13 @@ std::vector<Figure> report_figures(const report::ReportData& d) {
     figures.push_back(tune_threshold_figure(d.eigen_sweep.sweep, tune.tuned_sweep,
                                             tune.target_u_crit, tune.tuned_u_crit));
   }
+  if (d.maneuvering) {
+    const an::ImoResult& m = *d.maneuvering;
+    figures.push_back(turning_circle_figure(m.turning[0], m.turning[1]));
+    if (!m.zigzag10[0].trajectory.empty()) figures.push_back(zigzag_figure(m.zigzag10[0]));
+    if (!m.zigzag20[0].trajectory.empty()) figures.push_back(zigzag_figure(m.zigzag20[0]));
+    if (!m.spiral.continuation.empty()) figures.push_back(spiral_figure(m.spiral));
+  }
   if (d.uncertainty) {
     const report::UncertaintySection& u = *d.uncertainty;
     if (!u.histogram.counts.empty())

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "report_sections.h"
 #include "shipstab/plots/embedded/report_html.h"
@@ -295,6 +296,76 @@ PageSection uncertainty_section(const report::UncertaintySection& u) {
               cell(s.u_crit.mean()), varied, outcomes, quantiles, at_speed, sobol)};
 }
 
+std::string criterion_rows(const an::ImoResult& m) {
+  std::string rows;
+  for (const auto& c : m.criteria)
+    rows +=
+        fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>≤ {}</td><td>{}</td><td>{}</td></tr>",
+                    esc(c.name), esc(c.side), cell(c.value), cell(c.limit), esc(c.unit),
+                    c.pass ? "pass" : "<b>FAIL</b>");
+  return rows;
+}
+
+std::string turning_rows(const an::ImoResult& m) {
+  std::string rows;
+  for (const auto& t : m.turning) {
+    const double l = t.start.length;
+    rows += fmt::format(
+        "<tr><td>{}</td><td>{}</td><td>{} ({} L)</td><td>{} ({} L)</td><td>{} ({} L)</td><td>{} "
+        "({} L)</td><td>{}</td><td>{} / {}</td></tr>",
+        t.side > 0 ? "starboard" : "port", esc(to_string(t.status)), cell(t.advance),
+        cell(t.advance / l), cell(t.transfer), cell(t.transfer / l), cell(t.tactical_diameter),
+        cell(t.tactical_diameter / l), cell(t.steady_diameter), cell(t.steady_diameter / l),
+        cell(t.speed_loss), cell(t.time_90), cell(t.time_180));
+  }
+  return rows;
+}
+
+std::string zigzag_rows(const an::ImoResult& m) {
+  constexpr double kDeg = 180.0 / std::numbers::pi;
+  std::string rows;
+  for (const auto* set : {&m.zigzag10, &m.zigzag20})
+    for (const auto& z : *set) {
+      std::string over;
+      for (const double o : z.overshoots) over += (over.empty() ? "" : ", ") + cell(o * kDeg);
+      rows += fmt::format(
+          "<tr><td>{}°/{}°, first to {}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}"
+          "</td></tr>",
+          cell(z.rudder * kDeg), cell(z.heading_change * kDeg),
+          z.first_side > 0 ? "starboard" : "port", esc(to_string(z.status)),
+          over.empty() ? "—" : over, cell(z.initial_turning_time), cell(z.time_to_check_yaw),
+          cell(z.period));
+    }
+  return rows;
+}
+
+PageSection maneuvering_section(const an::ImoResult& m) {
+  constexpr double kDeg = 180.0 / std::numbers::pi;
+  const std::string loop =
+      m.spiral.loop_width ? cell(*m.spiral.loop_width * kDeg) + "°" : "none (no folds)";
+  return {"maneuvering", "Maneuvering: IMO standard trials",
+          fmt::format(
+              "<p>IMO Resolution MSC.137(76) trials from a trimmed straight run at U = {} m/s "
+              "(L = {} m, full-scale L/V = {} s{}), rudder {}° for the turning circles. Status "
+              "<b>{}</b>; overall verdict: <b>{}</b>. Angles in degrees where a column says "
+              "so.</p><h3>Criteria</h3><table><tr><th>criterion</th><th>side</th><th>value</th>"
+              "<th>limit</th><th>unit</th><th></th></tr>{}</table><h3>Turning circles</h3>"
+              "<table><tr><th>side</th><th>status</th><th>advance [m]</th><th>transfer [m]</th>"
+              "<th>tactical diameter [m]</th><th>steady diameter [m]</th><th>speed loss [-]</th>"
+              "<th>t(90°) / t(180°) [s]</th></tr>{}</table><h3>Zig-zags</h3><table><tr><th>"
+              "test</th><th>status</th><th>overshoots [deg]</th><th>initial turning time [s]"
+              "</th><th>time to check yaw [s]</th><th>period [s]</th></tr>{}</table><p>"
+              "Supplementary dynamic-stability checks (MSC/Circ.1053, no limit): spiral loop "
+              "width {}; pull-out residual yaw rate {} rad/s (starboard), {} rad/s (port).{}</p>",
+              cell(m.speed), cell(m.length), cell(m.length_over_speed),
+              m.scale != 1.0 ? fmt::format(", model scale {}", cell(m.scale)) : "",
+              cell(m.turning_rudder * kDeg), esc(to_string(m.status)),
+              m.pass ? "passes every criterion" : "does not pass every criterion",
+              criterion_rows(m), turning_rows(m), zigzag_rows(m), loop,
+              cell(m.pull_out.r_residual[0]), cell(m.pull_out.r_residual[1]),
+              m.stopping_note.empty() ? "" : " Stopping: " + esc(m.stopping_note) + ".")};
+}
+
 // Every section of the page in order (the figures last).
 std::vector<PageSection> page_sections(const report::ReportData& d) {
   std::vector<PageSection> out;
@@ -305,6 +376,7 @@ std::vector<PageSection> page_sections(const report::ReportData& d) {
   out.push_back(turn_section(d));
   out.push_back(pivot_section(d.turns));
   out.push_back(simulation_section(d.simulation));
+  if (d.maneuvering) out.push_back(maneuvering_section(*d.maneuvering));
   if (d.tuning) out.push_back(tuning_section(*d.tuning));
   if (d.uncertainty) out.push_back(uncertainty_section(*d.uncertainty));
   return out;

@@ -290,6 +290,47 @@ json uncertainty_json(const report::UncertaintySection& u) {
   return j;
 }
 
+json maneuvering_json(const an::ImoResult& m) {
+  json j;
+  j["status"] = std::string(an::to_string(m.status));
+  j["message"] = m.message;
+  j["speed"] = m.speed;
+  j["length"] = m.length;
+  j["scale"] = m.scale;
+  j["length_over_speed"] = m.length_over_speed;
+  j["turning_rudder"] = m.turning_rudder;
+  j["pass"] = m.pass;
+  j["criteria"] = json::array();
+  for (const auto& c : m.criteria)
+    j["criteria"].push_back({{"name", c.name},
+                             {"side", c.side},
+                             {"value", jnum(c.value)},
+                             {"limit", jnum(c.limit)},
+                             {"unit", c.unit},
+                             {"pass", c.pass}});
+  j["turning"] = json::array();
+  for (const auto& t : m.turning)
+    j["turning"].push_back({{"side", t.side > 0 ? "starboard" : "port"},
+                            {"status", std::string(an::to_string(t.status))},
+                            {"advance", jnum(t.advance)},
+                            {"transfer", jnum(t.transfer)},
+                            {"tactical_diameter", jnum(t.tactical_diameter)},
+                            {"steady_diameter", jnum(t.steady_diameter)},
+                            {"speed_loss", jnum(t.speed_loss)}});
+  j["zigzag"] = json::array();
+  for (const auto* set : {&m.zigzag10, &m.zigzag20})
+    for (const auto& z : *set)
+      j["zigzag"].push_back({{"rudder", z.rudder},
+                             {"heading_change", z.heading_change},
+                             {"first_side", z.first_side > 0 ? "starboard" : "port"},
+                             {"status", std::string(an::to_string(z.status))},
+                             {"overshoots", z.overshoots}});
+  j["spiral_loop_width"] = jopt(m.spiral.loop_width);
+  j["pull_out_residual"] = {m.pull_out.r_residual[0], m.pull_out.r_residual[1]};
+  j["stopping_note"] = m.stopping_note;
+  return j;
+}
+
 json gnuplot_json(const RenderSummary& render, bool plots_requested) {
   return {{"found", render.gnuplot.has_value()},
           {"path", render.gnuplot ? render.gnuplot->string() : ""},
@@ -333,6 +374,7 @@ json report_json(const ReportPage& page) {
   j["pivot"] = pivot_json(d.turns);
   if (d.nomoto) j["nomoto"] = nomoto_json(*d.nomoto);
   j["simulation"] = simulation_json(d.simulation);
+  if (d.maneuvering) j["maneuvering"] = maneuvering_json(*d.maneuvering);
   if (d.tuning) j["tuning"] = tuning_json(*d.tuning);
   if (d.uncertainty) j["uncertainty"] = uncertainty_json(*d.uncertainty);
   j["gnuplot"] = gnuplot_json(page.render, page.options.plots);

@@ -529,6 +529,11 @@ ReportData compute_report_data(std::shared_ptr<const Model> model,
   log.progress(d.vessel ? "steady-turn branches and pivot point"
                         : "spiral curve r(delta) by continuation and pivot point");
   d.turns = turn_section(d, log);
+  if (d.model->rudder()) {
+    log.progress("IMO maneuvers: turning circles, zig-zags, initial turning, pull-out, spiral");
+    d.maneuvering = an::imo(*d.model, d.critical.u_ref);
+    if (!d.maneuvering->usable()) log.warn("IMO maneuvers: " + d.maneuvering->brief_report());
+  }
   log.progress("example simulation");
   std::optional<Scenario> scenario = options.scenario;
   if (!scenario) scenario = d.vessel ? note_example_scenario() : rudder_step_scenario(d, log);

@@ -116,7 +116,9 @@ TEST(Turning, SteadyEndEqualsTheEquilibriumUnderTheSameRudder) {
   const TurningResult t = turning(*m, u, 20.0 * kDeg);
   ASSERT_TRUE(t.usable()) << t.brief_report();
   EXPECT_LT(t.steady_change, 1e-4);
-  InputVec in = m->default_input();
+  // The same inputs as the maneuver: the straight trim's (its F_u holds the source's implicit
+  // surge balance) with the rudder at 20°.
+  InputVec in = t.start.input;
   in(m->input_index("delta", "test")) = 20.0 * kDeg;
   const SteadyStatesResult eq = steady_states(*m->with_speed(u), Current{}, in);
   ASSERT_TRUE(eq.usable());

@@ -20,9 +20,10 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-const char* const kVerbs[] = {"uncertainty", "simulate", "linearize", "sweep", "critical-speed",
-                              "turn",        "branch",   "pivot",     "tune",  "report",
-                              "nomoto",      "vessels",  "trim",      "merge"};
+const char* const kVerbs[] = {"uncertainty",    "simulate", "linearize", "sweep",
+                              "critical-speed", "turn",     "branch",    "pivot",
+                              "tune",           "report",   "nomoto",    "vessels",
+                              "trim",           "merge",    "maneuver",  "imo"};
 
 // Runs a shell command, returns its stdout and exit status.
 CliRun shell(const std::string& cmd) {

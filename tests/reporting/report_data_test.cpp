@@ -71,6 +71,14 @@ TEST(ReportData, OptionsAreCheckedBeforeAnyWork) {
   EXPECT_EQ(report::invalid_options(o)->rfind("scenario: ", 0), 0u);
 }
 
+TEST(ReportData, MatrixVesselWithoutRudderHasNoManeuveringSection) {
+  const report::ReportData d = report::compute_report_data(samples::idealized_ship());
+  EXPECT_FALSE(d.maneuvering.has_value());
+  EXPECT_FALSE(d.nomoto.has_value());
+  EXPECT_TRUE(d.tuning.has_value());
+  EXPECT_FALSE(d.note_checks.empty());
+}
+
 TEST(ReportData, VesselWithoutCriticalSpeedIsReportedNotInvented) {
   // a22 < a11: eq. (24) does not apply and max Re λ < 0 at every speed. The eigenvalue table and
   // the turn speeds are placed around the note's ship's u_crit, and the report says so.
@@ -150,6 +158,22 @@ TEST(ReportData, AbkowitzMarinerReportHasItsOwnSections) {
   ASSERT_TRUE(std::isfinite(r_branch));
   EXPECT_GT(last.nu(2), 0.0);  // δ > 0 to starboard
   EXPECT_NEAR(last.nu(2), r_branch, 2e-3 * std::abs(r_branch));
+  // The IMO trials at the design speed: the Mariner's tactical diameter exceeds 5 L (MSS's
+  // turncircle.m gives 1027 m = 6.4 L too), so the verdict is "fail"; every trial ran.
+  ASSERT_TRUE(d.maneuvering.has_value());
+  EXPECT_TRUE(d.maneuvering->usable()) << d.maneuvering->brief_report();
+  EXPECT_FALSE(d.maneuvering->pass);
+  bool tactical_fails = false;
+  for (const auto& c : d.maneuvering->criteria) {
+    EXPECT_EQ(c.pass, c.value <= c.limit) << c.name << " " << c.side;
+    tactical_fails = tactical_fails || (c.name == "tactical_diameter" && !c.pass);
+  }
+  EXPECT_TRUE(tactical_fails);
+  // The turning circle's end is the steady turn of the continued spiral curve at that rudder.
+  const auto& turn = d.maneuvering->turning[0];
+  ASSERT_TRUE(turn.end.has_value());
+  EXPECT_NEAR(turn.end->nu(2), r_on_branch(t.curve, turn.end->delta),
+              5e-3 * std::abs(turn.end->nu(2)));
 }
 
 // KVLCC2 (MMG): every section runs around the model's design speed (1.179 m/s), never at the

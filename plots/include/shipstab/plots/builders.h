@@ -4,6 +4,7 @@
 
 #include <vector>
 
+#include "shipstab/analysis/imo.h"
 #include "shipstab/analysis/pivot.h"
 #include "shipstab/analysis/stability.h"
 #include "shipstab/analysis/steady_turn.h"
@@ -54,6 +55,14 @@ Figure tune_history_figure(const analysis::TuneResult& result);
 /// max Re λ(u0) of the vessel before and after tuning, with the target and tuned u_crit marked.
 Figure tune_threshold_figure(const EigenSweep& before, const EigenSweep& after,
                              double target_u_crit, std::optional<double> tuned_u_crit);
+
+/// The report's maneuvering section (analysis/imo.h): both turning circles in the frame of the
+/// original course, in ship lengths, with the 90° and 180° points marked; a zig-zag's ψ and δ
+/// [deg] against time with its overshoots; the spiral r(δ) by continuation and simulation.
+Figure turning_circle_figure(const analysis::TurningResult& starboard,
+                             const analysis::TurningResult& port);
+Figure zigzag_figure(const analysis::ZigzagResult& zigzag);
+Figure spiral_figure(const analysis::SpiralResult& spiral);
 
 /// The report's uncertainty section (analysis/uncertainty.h): u_crit histogram, P(u_crit < u)
 /// with its interval, Sobol indices as bars with bootstrap whiskers.

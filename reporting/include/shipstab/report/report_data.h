@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "shipstab/analysis/branch.h"
+#include "shipstab/analysis/imo.h"
 #include "shipstab/analysis/nomoto.h"
 #include "shipstab/analysis/stability.h"
 #include "shipstab/analysis/tune.h"
@@ -192,6 +193,9 @@ struct ReportData {
   SimulationSection simulation{};
   std::optional<TuningSection> tuning{};            ///< matrix vessels only (tunes a22)
   std::optional<UncertaintySection> uncertainty{};  ///< with ReportDataOptions::uncertainty
+  /// The IMO trials at u_ref (analysis/imo.h) for a model with a rudder: turning circles,
+  /// zig-zags, initial turning, pull-out, spiral and the MSC.137(76) criteria.
+  std::optional<analysis::ImoResult> maneuvering{};
   /// Sections that could not be computed, and why (also sent to progress as "warning: ...").
   std::vector<std::string> warnings{};
   double seconds{0.0};  ///< wall time of the analyses
