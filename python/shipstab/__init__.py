@@ -19,6 +19,7 @@ from ._shipstab import (  # noqa: F401  (re-exported)
     Vessel,
     branch,
     critical_speed,
+    imo,
     linearize,
     load_vessel,
     nomoto,
@@ -29,17 +30,15 @@ from ._shipstab import (  # noqa: F401  (re-exported)
     sweep,
     trim,
     tune,
+    turning,
+    uncertainty,
+    zigzag,
 )
 from . import _records  # noqa: F401
 
 #: Codes of SweepResult.stability (the sign of the largest real eigenvalue).
 STABLE, UNDETERMINED, UNSTABLE = -1, 0, 1
 
-# Analyses being written now in C++ (zig-zag/turning-circle maneuvers, IMO criteria, parameter
-# uncertainty) are bound here as they land on main, by the same pattern as the functions above:
-#   maneuver  - shipstab maneuver (zig-zag, turning circle)
-#   imo       - IMO maneuverability criteria
-#   uncertainty - propagation of parameter uncertainty
 
 __all__ = [
     "SolverError",
@@ -56,6 +55,10 @@ __all__ = [
     "pivot",
     "tune",
     "nomoto",
+    "turning",
+    "zigzag",
+    "imo",
+    "uncertainty",
     "STABLE",
     "UNDETERMINED",
     "UNSTABLE",

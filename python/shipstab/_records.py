@@ -111,3 +111,29 @@ class TuneTarget(Record):
 class TuneResult(Record):
     """status, values {key: value}, parameters, targets, vessel, evaluations, objective,
     algorithm, nlopt_result."""
+
+
+class Trajectory(Record):
+    """Samples of a maneuver as numpy arrays: t [s], x, y [m], psi [rad], u, v [m/s], r [rad/s],
+    delta [rad] (actual rudder angle), n [1/s] (0 without a propeller)."""
+
+
+class TurningResult(Record):
+    """rudder [rad], advance, transfer, tactical_diameter, steady_diameter [m], speed_loss [-],
+    time_90, time_180 [s], length L [m], trajectory."""
+
+
+class ZigzagResult(Record):
+    """rudder, heading_change [rad], overshoots [rad] (first, second, third),
+    initial_turning_time, time_to_check_yaw, period [s], trajectory."""
+
+
+class ImoResult(Record):
+    """status, message, speed [m/s], length_over_speed (full scale) [s], passed (verdict),
+    criteria (dicts: name, side, value, limit, unit, pass), spiral_loop_width [rad] or None."""
+
+
+class UncertaintyResult(Record):
+    """keys, samples, outcomes {outcome: count}, u_crit_quantiles {level: u_crit [m/s]},
+    u_crit_mean [m/s] (inf when a sample is stable at every speed), p_unstable_at_speed
+    (estimate, lo, hi) or None."""
