@@ -172,33 +172,16 @@ Figure stability_map_figure(const StabilityMap& map) {
 }
 
 namespace {
-// Splits a branch into runs of equal sway–yaw stability, each drawn solid (stable) or dashed.
+// A branch in runs of equal sway–yaw stability (detail::add_stability_runs).
 template <class XOf, class YOf>
 void add_branch(Panel& p, const TurnBranch& b, int color, XOf x_of, YOf y_of) {
-  bool first_stable = true, first_unstable = true;
-  std::size_t i = 0;
-  while (i < b.points.size()) {
-    const bool stable = b.points[i].stability_sway_yaw == analysis::Stability::kStable;
-    Series s = line("", stable ? Style::kSolid : Style::kDashed, color);
-    if (stable && first_stable) {
-      s.title = fmt::format("u = {} m/s, stable", g(b.u));
-      first_stable = false;
-    } else if (!stable && first_unstable) {
-      s.title = fmt::format("u = {} m/s, unstable", g(b.u));
-      first_unstable = false;
-    }
-    if (i > 0) {  // connect to the previous run
-      s.x.push_back(x_of(b.points[i - 1]));
-      s.y.push_back(y_of(b.points[i - 1]));
-    }
-    while (i < b.points.size() &&
-           (b.points[i].stability_sway_yaw == analysis::Stability::kStable) == stable) {
-      s.x.push_back(x_of(b.points[i]));
-      s.y.push_back(y_of(b.points[i]));
-      ++i;
-    }
-    p.series.push_back(std::move(s));
-  }
+  detail::add_stability_runs(
+      p, b.points, color, fmt::format("u = {} m/s, stable", g(b.u)),
+      fmt::format("u = {} m/s, unstable", g(b.u)),
+      [](const analysis::Equilibrium& e) {
+        return e.stability_sway_yaw == analysis::Stability::kStable;
+      },
+      x_of, y_of);
 }
 double fr_of(const analysis::Equilibrium& e) {
   return e.force(2);

@@ -115,23 +115,11 @@ Figure spiral_figure(const analysis::SpiralResult& s) {
   p.title = "r(δ)";
   p.x_label = "δ [deg]";
   p.y_label = "r [rad/s]";
-  std::size_t i = 0;
-  bool first_stable = true, first_unstable = true;
-  while (i < s.continuation.size()) {
-    const bool stable = s.continuation[i].stable;
-    Series run = line("", stable ? Style::kSolid : Style::kDashed, 1);
-    if (stable && first_stable) run.title = "continuation, stable", first_stable = false;
-    if (!stable && first_unstable) run.title = "continuation, unstable", first_unstable = false;
-    if (i > 0) {
-      run.x.push_back(s.continuation[i - 1].delta * kDeg);
-      run.y.push_back(s.continuation[i - 1].r);
-    }
-    for (; i < s.continuation.size() && s.continuation[i].stable == stable; ++i) {
-      run.x.push_back(s.continuation[i].delta * kDeg);
-      run.y.push_back(s.continuation[i].r);
-    }
-    p.series.push_back(std::move(run));
-  }
+  detail::add_stability_runs(
+      p, s.continuation, 1, "continuation, stable", "continuation, unstable",
+      [](const analysis::SpiralPoint& pt) { return pt.stable; },
+      [](const analysis::SpiralPoint& pt) { return pt.delta * kDeg; },
+      [](const analysis::SpiralPoint& pt) { return pt.r; });
   if (!s.simulated.empty()) {
     Series sim = line("direct spiral (simulation)", Style::kPoints, 3);
     for (const auto& pt : s.simulated) {
