@@ -18,6 +18,7 @@
 #include "cli_common.h"
 #include "maneuver_json.h"
 #include "model_options.h"
+#include "progress.h"
 #include "shipstab/analysis/maneuver.h"
 #include "shipstab/analysis/nomoto.h"
 
@@ -35,6 +36,7 @@ struct ManeuverArgs {
   std::string u{}, rudder_deg{}, heading_deg{}, side{}, first{}, step_deg{}, tolerance{};
   std::string protocol{};
   bool simulate{false};
+  ProgressOptions progress{};
 };
 
 struct ManeuverFlags {
@@ -199,7 +201,9 @@ void run(const ManeuverArgs& a) {
   if (f.rudder && *f.rudder > rudder_limit(*model))
     throw InvalidInput(fmt::format("--rudder-deg {}: beyond the model's rudder limit {:.6g} deg",
                                    a.rudder_deg, rudder_limit(*model) * 180.0 / std::numbers::pi));
+  Progress progress("maneuver " + a.kind, 0.0, "", a.progress);  // elapsed time (the spiral)
   Output o = run_kind(a, f, *model, u);
+  progress.finish();
   Json j;
   j["kind"] = a.kind;
   j["vessel"] = model->name();
@@ -228,6 +232,7 @@ void register_maneuver(CLI::App& app) {
                    "identify-kt")
       ->required();
   add_vessel_options(*verb, a->vessel);
+  add_progress_options(*verb, a->progress);
   verb->add_option("--out", a->output.out, "Write the trajectory CSV here (spiral: r(delta))");
   verb->add_flag("--json", a->output.json, "Results as JSON on stdout");
   verb->add_option("--u", a->u, "Test speed [m/s] (default: the model's design_speed)");

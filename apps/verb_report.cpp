@@ -13,6 +13,7 @@
 
 #include "cli_common.h"
 #include "model_options.h"
+#include "progress.h"
 #include "shipstab/plots/report.h"
 #include "shipstab/plots/staging.h"
 #include "shipstab/report/report_data.h"
@@ -30,6 +31,7 @@ struct ReportArgs {
   std::string uncertainty{};
   double tune_target{3.0};
   double gnuplot_timeout{plots::ReportOptions{}.gnuplot_timeout};
+  ProgressOptions progress{};
 };
 
 // Fails early (exit 2, naming --out-dir) when the folder cannot be used or created.
@@ -112,7 +114,11 @@ void run(const ReportArgs& a) {
   // Any model form; a non-physical vessel fails here, before any analysis.
   const std::shared_ptr<const Model> model = resolve_model(a.vessel);
   probe_out_dir(a.out_dir);
-  auto progress = [](const std::string& line) { std::cerr << "shipstab report: " << line << '\n'; };
+  // The report's progress is its stage lines (one a stage, on stderr); --quiet drops them.
+  const bool quiet = a.progress.quiet;
+  auto progress = [quiet](const std::string& line) {
+    if (!quiet) std::cerr << "shipstab report: " << line << '\n';
+  };
   data_options.progress = progress;
   const report::ReportData data = report::compute_report_data(model, data_options);
   plots::ReportOptions o;
@@ -122,8 +128,9 @@ void run(const ReportArgs& a) {
   o.command_line = command_line(a);
   o.progress = progress;
   const auto result = plots::write_report(data, o);
-  std::cerr << fmt::format("shipstab report: done in {:.2f} s ({} figures rendered, {} notes)\n",
-                           result.seconds, result.render.rendered, result.warnings.size());
+  if (!quiet)
+    std::cerr << fmt::format("shipstab report: done in {:.2f} s ({} figures rendered, {} notes)\n",
+                             result.seconds, result.render.rendered, result.warnings.size());
   std::cout << result.index_html.string() << '\n';
 }
 
@@ -141,6 +148,7 @@ void register_report(CLI::App& app) {
       "NAME.dat + NAME.gp (+ PNG/SVG when gnuplot is on PATH). Prints the page's path."
       "\n\nExample:\n  shipstab report --out-dir report");
   add_vessel_options(*verb, args->vessel);
+  add_progress_options(*verb, args->progress);
   verb->add_option("--out-dir", args->out_dir,
                    "Output folder, created if missing (its parent must exist) [default: report]");
   verb->add_flag("--no-plots", args->no_plots,

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "cli_common.h"
+#include "hdf5_output.h"
 #include "model_options.h"
 #include "progress.h"
 #include "shipstab/analysis/uncertainty.h"
@@ -31,6 +32,7 @@ struct UncertaintyArgs {
   std::string bootstrap{"200"}, bins{"40"};
   bool sobol{false}, no_header{false};
   ProgressOptions progress{};
+  std::string format{"auto"};
 };
 
 an::VariedParameter parse_vary(const std::string& text, const Model& model) {
@@ -66,6 +68,7 @@ an::UncertaintyOptions validate(const UncertaintyArgs& a, const Model& model) {
   o.seed = static_cast<std::uint64_t>(
       parse_count(a.seed, "--seed", 0, std::numeric_limits<long>::max()));
   o.threads = static_cast<unsigned>(parse_count(a.threads, "--threads", 0, 1024));
+  if (!a.output.out.empty()) h5::check_format(a.format, a.output.target());
   const auto [shard_k, shard_n] = parse_shard(a.shard, kMaxSamples);
   o.shard_index = shard_k - 1;
   o.shard_count = shard_n;
@@ -221,7 +224,8 @@ void append_csv(const an::SampleChunk& c, std::size_t k, std::string& out) {
 
 void run_monte_carlo(const UncertaintyArgs& a, const Model& model,
                      const an::UncertaintyOptions& o) {
-  const bool csv = !a.output.out.empty();
+  const bool hdf5 = !a.output.out.empty() && h5::wants_hdf5(a.format, a.output.out);
+  const bool csv = !a.output.out.empty() && !hdf5;
   std::optional<OutputStream> out;
   if (csv) {
     out.emplace(a.output.target());
@@ -231,12 +235,41 @@ void run_monte_carlo(const UncertaintyArgs& a, const Model& model,
   std::vector<std::string> keys;
   for (const auto& v : o.varied) keys.push_back(v.key);
   if (csv && !a.no_header) out->write(csv_header(keys));
+  // HDF5: one column per CSV column; the outcome as its code (attribute outcome_codes).
+  std::optional<h5::File> h5file;
+  std::optional<h5::TableWriter> table;
+  if (hdf5) {
+    h5file.emplace(a.output.target());
+    h5file->set_run_attributes("uncertainty", a.vessel.file, model.to_toml());
+    std::vector<h5::TableWriter::Column> cols{{"index", "-"}};
+    for (const auto& key : keys) cols.push_back({key, model.parameters().at(key).unit});
+    cols.insert(cols.end(), {{"outcome", "-"},
+                             {"u_crit", "m/s"},
+                             {"max_real", "1/s"},
+                             {"nomoto_T1", "s"},
+                             {"nomoto_K", "1/s"}});
+    table.emplace(h5file->id(), cols);
+    std::vector<std::string> codes;
+    for (int c = 0; c <= static_cast<int>(an::SampleOutcome::kFailed); ++c)
+      codes.emplace_back(an::to_string(static_cast<an::SampleOutcome>(c)));
+    h5::set_attribute(h5file->id(), "outcome_codes", codes);
+  }
+  std::vector<double> row;
   const long first = o.samples * o.shard_index / o.shard_count;
   const long end = o.samples * (o.shard_index + 1) / o.shard_count;
   Progress progress("uncertainty", static_cast<double>(end - first), "samples", a.progress);
   an::SampleFormatter formatter;
   const an::SampleSink sink = [&](const an::SampleChunk& c) {
     if (csv) out->write(c.text);
+    for (std::size_t i = 0; table && i < c.results.size(); ++i) {
+      const an::SampleResult& r = c.results[i];
+      row.assign({static_cast<double>(r.index)});
+      row.insert(row.end(), c.values.begin() + static_cast<std::ptrdiff_t>(i * k),
+                 c.values.begin() + static_cast<std::ptrdiff_t>((i + 1) * k));
+      row.insert(row.end(),
+                 {static_cast<double>(r.outcome), r.u_crit, r.max_real, r.nomoto_T1, r.nomoto_K});
+      table->append(row);
+    }
     progress.advance(static_cast<double>(c.results.size()));
   };
   if (csv) formatter = [k](an::SampleChunk& c) { append_csv(c, k, c.text); };
@@ -247,6 +280,10 @@ void run_monte_carlo(const UncertaintyArgs& a, const Model& model,
     throw InvalidInput(fmt::format("uncertainty: every sample is invalid; first (sample {}): {}",
                                    run.summary.first_invalid_index, run.summary.first_invalid));
   if (csv) out->commit();
+  if (table) {
+    table->flush();
+    h5file->commit();
+  }
   const int bins = static_cast<int>(parse_count(a.bins, "--bins", 1, 10'000));
   OutputOptions stdout_only{};
   stdout_only.json = a.output.json;
@@ -319,9 +356,11 @@ void register_uncertainty(CLI::App& app) {
       "\n\nExample:\n  shipstab uncertainty --vary a22=normal:0.7:0.05 --samples 1000 --seed 1");
   add_vessel_options(*verb, args->vessel);
   add_file_option(*verb, "--out", args->output.out,
-                  "Per-sample CSV: index,<keys>,outcome,u_crit,max_real,nomoto_T1,nomoto_K");
+                  "Per-sample CSV index,<keys>,outcome,u_crit,max_real,nomoto_T1,nomoto_K (HDF5 "
+                  "for a .h5 name: one dataset per column, outcome as its code)");
   verb->add_flag("--json", args->output.json, "Summary as JSON");
   add_progress_options(*verb, args->progress);
+  add_format_option(*verb, args->format);
   verb->add_option("--vary", args->vary,
                    "KEY=DIST (repeatable): a key of the parameter table (or alias) and "
                    "normal:MEAN:SD, uniform:LO:HI, lognormal:MU:SIGMA (of log x) or "

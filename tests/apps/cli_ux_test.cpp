@@ -329,5 +329,36 @@ print('OK')
   EXPECT_EQ(r.out, "OK\n");
 }
 
+// Monte Carlo samples as HDF5: every column equals the CSV's bit for bit, the outcome by its code.
+TEST_F(CliUxTest, Hdf5UncertaintySamplesEqualTheCsv) {
+  if (!have_h5py()) GTEST_SKIP() << "/usr/bin/python3 has no h5py";
+  const std::string mc =
+      "uncertainty --vary a22=normal:0.3:0.05 --vary a11=uniform:0.03:0.07 --samples 3000 "
+      "--at-speed 5 --seed 4 ";
+  ASSERT_EQ(run(mc + "--out s.csv").code, 0);
+  ASSERT_EQ(run(mc + "--out s.h5").code, 0);
+  const auto r = python(R"(
+import csv, h5py, math, struct
+bits = lambda x: struct.pack('<d', x)
+f = h5py.File('s.h5', 'r')
+codes = [c.decode() if isinstance(c, bytes) else c for c in f.attrs['outcome_codes']]
+rows = list(csv.DictReader(open('s.csv')))
+assert f.attrs['verb'] in ('uncertainty', b'uncertainty')
+for col in rows[0].keys():
+    d = f[col][()]
+    assert len(d) == len(rows) == 3000, col
+    for row, v in zip(rows, d):
+        if col == 'outcome':
+            assert codes[int(v)] == row[col], (row[col], v)
+        elif row[col] in ('', 'nan'):
+            assert math.isnan(v), (col, v)
+        else:
+            assert bits(float(row[col])) == bits(v), (col, row[col], v)
+assert f['u_crit'].attrs['units'] == 'm/s'
+print('OK')
+)");
+  EXPECT_EQ(r.out, "OK\n") << r.err;
+}
+
 }  // namespace
 }  // namespace shipstab::test
