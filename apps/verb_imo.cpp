@@ -43,9 +43,9 @@ void run(const ImoArgs& a) {
   const std::unique_ptr<Model> model = resolve_model(a.vessel);
   double u = u_flag;
   if (a.u.empty()) {
-    if (!model->parameters().find("design_speed"))
-      throw UsageError("--u is required for a model without a design_speed");
-    u = model->get("design_speed");
+    const auto d = model->design_speed();
+    if (!d) throw UsageError("--u is required for a model without a design_speed");
+    u = *d;
   }
   const analysis::ImoResult r = analysis::imo(*model, u);
   if (!r.usable()) throw NumericalFailure(fmt::format("imo: {}", r.message));

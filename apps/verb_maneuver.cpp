@@ -191,13 +191,9 @@ void run(const ManeuverArgs& a) {
   const OutputTarget target = a.output.target();
   target.check(input_files(a.vessel));
   const std::unique_ptr<Model> model = resolve_model(a.vessel);
-  double u = 0.0;
-  if (f.u)
-    u = *f.u;
-  else if (model->parameters().find("design_speed"))
-    u = model->get("design_speed");
-  else
-    throw UsageError("--u is required for a model without a design_speed");
+  const std::optional<double> u_default = model->design_speed();
+  if (!f.u && !u_default) throw UsageError("--u is required for a model without a design_speed");
+  const double u = f.u ? *f.u : *u_default;
   if (f.rudder && *f.rudder > rudder_limit(*model))
     throw InvalidInput(fmt::format("--rudder-deg {}: beyond the model's rudder limit {:.6g} deg",
                                    a.rudder_deg, rudder_limit(*model) * 180.0 / std::numbers::pi));

@@ -36,8 +36,8 @@ void run(const NomotoArgs& a) {
   double u = 0.0;
   if (!a.u.empty()) {
     u = u_flag;
-  } else if (model->parameters().find("design_speed")) {
-    u = model->get("design_speed");
+  } else if (const auto d = model->design_speed()) {
+    u = *d;
   } else {
     throw UsageError("--u is required for a model without a design_speed");
   }

@@ -179,8 +179,8 @@ py::object nomoto_py(const PyVessel& vessel, const py::object& u_arg) {
   double u = 0.0;
   if (!u_arg.is_none())
     u = to_double(u_arg, "u");
-  else if (model.parameters().find("design_speed"))
-    u = model.get("design_speed");
+  else if (const auto d = model.design_speed())
+    u = *d;
   else
     throw InvalidInput("nomoto: u is required for a model without a design_speed");
   analysis::NomotoResult r;
